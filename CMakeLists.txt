@@ -1,0 +1,146 @@
+cmake_minimum_required(VERSION 3.18)
+
+# The version is written once, in include/aeroserv/version.h.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/include/aeroserv/version.h" _aeroserv_vh)
+foreach(_part MAJOR MINOR PATCH)
+  string(REGEX MATCH "#define AEROSERV_VERSION_${_part} ([0-9]+)" _m "${_aeroserv_vh}")
+  set(AEROSERV_VERSION_${_part} "${CMAKE_MATCH_1}")
+endforeach()
+set(AEROSERV_VERSION "${AEROSERV_VERSION_MAJOR}.${AEROSERV_VERSION_MINOR}.${AEROSERV_VERSION_PATCH}")
+
+project(aeroserv VERSION ${AEROSERV_VERSION} LANGUAGES C
+        DESCRIPTION "Transonic aeroservoelastic simulation library")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(AEROSERV_BUILD_TESTS "Build the test suite" ON)
+option(AEROSERV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AEROSERV_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(AEROSERV_WITH_OPENMP "Use OpenMP inside a run when found" ON)
+option(AEROSERV_WERROR "Treat warnings as errors" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# Before 1.0 the ABI may change with each minor version: SOVERSION 0.<minor> is the
+# rule of STYLE_EXAMPLES §7; the issue asks for libaeroserv.so.0 during 0.x, so while
+# MINOR is 1 we keep SOVERSION = MAJOR (0) and bump it with the first ABI break.
+set(AEROSERV_SOVERSION ${AEROSERV_VERSION_MAJOR})
+
+set(AEROSERV_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wstrict-prototypes
+    -Wmissing-prototypes -Wno-sign-conversion)
+if(AEROSERV_WERROR)
+  list(APPEND AEROSERV_WARNINGS -Werror)
+endif()
+
+if(AEROSERV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AEROSERV_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AEROSERV_FUZZ needs clang (CC=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+find_library(AEROSERV_LIBM m)
+
+set(AEROSERV_OPENMP_FOUND OFF)
+if(AEROSERV_WITH_OPENMP)
+  find_package(OpenMP COMPONENTS C)
+  if(OpenMP_C_FOUND)
+    set(AEROSERV_OPENMP_FOUND ON)
+  endif()
+endif()
+
+# ---- the library: one object library, shared and static from the same objects ----
+file(GLOB AEROSERV_LIB_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/lib/*/*.c")
+add_library(aeroserv_obj OBJECT ${AEROSERV_LIB_SOURCES})
+target_include_directories(aeroserv_obj PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_options(aeroserv_obj PRIVATE ${AEROSERV_WARNINGS})
+target_compile_definitions(aeroserv_obj PRIVATE AEROSERV_BUILDING _POSIX_C_SOURCE=200809L)
+set_target_properties(aeroserv_obj PROPERTIES C_VISIBILITY_PRESET hidden)
+target_link_libraries(aeroserv_obj PUBLIC PkgConfig::OPENBLAS PkgConfig::LAPACKE PkgConfig::INIH)
+if(AEROSERV_OPENMP_FOUND)
+  target_link_libraries(aeroserv_obj PUBLIC OpenMP::OpenMP_C)
+  target_compile_definitions(aeroserv_obj PRIVATE AEROSERV_HAVE_OPENMP=1)
+endif()
+
+# Airfoil tables compiled in from data/airfoils/*.csv (never read at run time).
+file(GLOB AEROSERV_AIRFOIL_TABLES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/airfoils/*.csv")
+set(AEROSERV_TABLES_C "${CMAKE_CURRENT_BINARY_DIR}/generated/airfoil_tables.c")
+add_custom_command(OUTPUT ${AEROSERV_TABLES_C}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AEROSERV_TABLES_C} "-DTABLES=${AEROSERV_AIRFOIL_TABLES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tables.cmake
+  DEPENDS ${AEROSERV_AIRFOIL_TABLES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tables.cmake
+  COMMENT "Embedding airfoil tables")
+target_sources(aeroserv_obj PRIVATE ${AEROSERV_TABLES_C})
+
+add_library(aeroserv SHARED $<TARGET_OBJECTS:aeroserv_obj>)
+add_library(aeroserv_static STATIC $<TARGET_OBJECTS:aeroserv_obj>)
+foreach(_t aeroserv aeroserv_static)
+  target_include_directories(${_t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+target_link_libraries(aeroserv PRIVATE PkgConfig::OPENBLAS PkgConfig::LAPACKE PkgConfig::INIH ${AEROSERV_LIBM})
+target_link_libraries(aeroserv_static PUBLIC
+  $<BUILD_INTERFACE:PkgConfig::OPENBLAS> $<BUILD_INTERFACE:PkgConfig::LAPACKE>
+  $<BUILD_INTERFACE:PkgConfig::INIH> ${AEROSERV_LIBM})
+if(AEROSERV_OPENMP_FOUND)
+  target_link_libraries(aeroserv PRIVATE OpenMP::OpenMP_C)
+  target_link_libraries(aeroserv_static PUBLIC $<BUILD_INTERFACE:OpenMP::OpenMP_C>)
+endif()
+set_target_properties(aeroserv PROPERTIES
+  VERSION ${AEROSERV_VERSION} SOVERSION ${AEROSERV_SOVERSION}
+  C_VISIBILITY_PRESET hidden EXPORT_NAME aeroserv)
+set_target_properties(aeroserv_static PROPERTIES OUTPUT_NAME aeroserv EXPORT_NAME aeroserv_static)
+target_link_options(aeroserv PRIVATE "LINKER:--no-undefined")
+add_library(aeroserv::aeroserv ALIAS aeroserv)
+
+# ---- the aeroserv program ----
+file(GLOB AEROSERV_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/*.c")
+add_executable(aeroserv_app ${AEROSERV_APP_SOURCES})
+set_target_properties(aeroserv_app PROPERTIES OUTPUT_NAME aeroserv
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_options(aeroserv_app PRIVATE ${AEROSERV_WARNINGS})
+target_compile_definitions(aeroserv_app PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(aeroserv_app PRIVATE aeroserv ${AEROSERV_LIBM})
+
+# ---- install: headers, both libraries, pkg-config, CMake package ----
+install(DIRECTORY include/aeroserv DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS aeroserv aeroserv_static EXPORT aeroservTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS aeroserv_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT aeroservTargets NAMESPACE aeroserv:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aeroserv)
+configure_package_config_file(cmake/aeroservConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/aeroservConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aeroserv)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aeroservConfigVersion.cmake
+  VERSION ${AEROSERV_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aeroservConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/aeroservConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aeroserv)
+configure_file(pkgconfig/aeroserv.pc.in ${CMAKE_CURRENT_BINARY_DIR}/aeroserv.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aeroserv.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(AEROSERV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,14 @@
+/**
+ * @file aeroserv.h
+ * @brief Umbrella header of libaeroserv.
+ */
+#ifndef AEROSERV_AEROSERV_H
+#define AEROSERV_AEROSERV_H
+
+#include "aeroserv/common.h"
+#include "aeroserv/version.h"
+#include "aeroserv/geometry.h"
+#include "aeroserv/mesh.h"
+#include "aeroserv/case.h"
+
+#endif

@@ -1,0 +1,51 @@
+/**
+ * @file version.h
+ * @brief Version numbers of libaeroserv (the only place they are written).
+ *
+ * The top-level CMakeLists.txt reads the three numbers below before project().
+ */
+#ifndef AEROSERV_VERSION_H
+#define AEROSERV_VERSION_H
+
+#include "aeroserv/common.h"
+
+#define AEROSERV_VERSION_MAJOR 0
+#define AEROSERV_VERSION_MINOR 1
+#define AEROSERV_VERSION_PATCH 0
+
+/** major*10000 + minor*100 + patch. */
+#define AEROSERV_VERSION_NUMBER \
+    (AEROSERV_VERSION_MAJOR * 10000 + AEROSERV_VERSION_MINOR * 100 + AEROSERV_VERSION_PATCH)
+
+#define AEROSERV__STR2(x) #x
+#define AEROSERV__STR(x) AEROSERV__STR2(x)
+/** "major.minor.patch". */
+#define AEROSERV_VERSION_STRING                                                     \
+    AEROSERV__STR(AEROSERV_VERSION_MAJOR) "." AEROSERV__STR(AEROSERV_VERSION_MINOR) \
+    "." AEROSERV__STR(AEROSERV_VERSION_PATCH)
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * @brief Version of the library actually linked, as AEROSERV_VERSION_NUMBER.
+ *
+ * Compare with AEROSERV_VERSION_NUMBER to detect a header/library mismatch.
+ * @return major*10000 + minor*100 + patch.
+ * @note Thread-safe. @since 0.1
+ */
+AEROSERV_API unsigned aeroserv_version(void);
+
+/**
+ * @brief Version of the library actually linked, as a static string.
+ * @return "major.minor.patch"; never NULL, never to be freed.
+ * @note Thread-safe. @since 0.1
+ */
+AEROSERV_API const char *aeroserv_version_string(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROSERV_VERSION_H */

@@ -1,0 +1,79 @@
+/* Internal helpers shared by every module. Never installed. */
+#ifndef AEROSERV_COMMON_INTERNAL_H
+#define AEROSERV_COMMON_INTERNAL_H
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "aeroserv/common.h"
+
+#if defined(__GNUC__) || defined(__clang__)
+#  define AEROSERV__PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#  define AEROSERV__PRINTF(f, a)
+#endif
+
+/* Error/log state embedded in every handle (and used on the stack by create calls). */
+typedef struct aeroserv__err {
+    aeroserv_status status;              /* status of the latest failure */
+    char text[AEROSERV_ERROR_TEXT_MAX];  /* its message ("" when none) */
+    aeroserv_log_fn log;                 /* optional callback */
+    void *log_user;
+} aeroserv__err;
+
+void aeroserv__err_init(aeroserv__err *e, aeroserv_log_fn log, void *user);
+void aeroserv__err_clear(aeroserv__err *e);
+
+/* Record `st` with a printf-style message, send it to the log callback, return st.
+ * Use as: return aeroserv__fail(&h->err, AEROSERV_ERR_X, "file:%ld: ...", line); */
+aeroserv_status aeroserv__fail(aeroserv__err *e, aeroserv_status st, const char *fmt, ...)
+    AEROSERV__PRINTF(3, 4);
+aeroserv_status aeroserv__vfail(aeroserv__err *e, aeroserv_status st, const char *fmt, va_list ap);
+
+/* Log a message at `level` through the callback, if any. */
+void aeroserv__log(const aeroserv__err *e, aeroserv_log_level level, const char *fmt, ...)
+    AEROSERV__PRINTF(3, 4);
+
+/* Copy e->text into a caller buffer (params' error_text); NULL/0 accepted. */
+void aeroserv__export_error(const aeroserv__err *e, char *buf, size_t size);
+
+/* Overflow-checked allocation; return NULL on overflow or failure. */
+void *aeroserv__malloc_array(size_t n, size_t size);
+void *aeroserv__calloc_array(size_t n, size_t size);
+void *aeroserv__realloc_array(void *p, size_t n, size_t size);
+
+/* Whole file into a NUL-terminated buffer (caller frees). */
+aeroserv_status aeroserv__read_file(aeroserv__err *e, const char *path, char **buf, size_t *len);
+
+/* Atomic file output: write to "<path>.tmp.<pid>" and rename on commit. */
+typedef struct aeroserv__outfile {
+    FILE *f;
+    char *path;
+    char *tmp;
+} aeroserv__outfile;
+aeroserv_status aeroserv__outfile_open(aeroserv__err *e, aeroserv__outfile *o, const char *path);
+/* Flush, fsync, close and rename; on any earlier write error removes the temporary. */
+aeroserv_status aeroserv__outfile_commit(aeroserv__err *e, aeroserv__outfile *o);
+void aeroserv__outfile_abort(aeroserv__outfile *o);
+
+/* Strict number parsing of a whole token: surrounding blanks allowed, nothing else.
+ * parse_double refuses NaN and infinities. Return 0 on success, -1 otherwise. */
+int aeroserv__parse_double(const char *s, double *out);
+int aeroserv__parse_long(const char *s, long *out);
+
+/* Line-oriented lexer over a memory buffer (not necessarily NUL-terminated). */
+typedef struct aeroserv__lexer {
+    const char *p, *end;
+    const char *fname;  /* for messages */
+    long line;          /* 1-based number of the line last returned by next_line */
+} aeroserv__lexer;
+void aeroserv__lexer_init(aeroserv__lexer *lx, const char *buf, size_t len, const char *fname);
+/* Next line (without its '\n' or "\r\n") copied into `out` (size `outsz`, NUL-terminated).
+ * Return 1 on a line, 0 at end of input, -1 if the line is longer than outsz-1 or holds a NUL. */
+int aeroserv__lexer_next_line(aeroserv__lexer *lx, char *out, size_t outsz);
+
+/* Split a line in place into blank-separated tokens; return their count (at most max). */
+int aeroserv__split_tokens(char *line, char **tok, int max);
+
+#endif

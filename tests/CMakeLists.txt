@@ -1,0 +1,96 @@
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+set(AEROSERV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The project's shared test data (read only)")
+set(AEROSERV_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Unit tests: tests/unit/test_<module>.c, one executable each, linked statically so that
+# aeroserv__ internals are reachable.
+file(GLOB _unit_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c")
+foreach(_src ${_unit_tests})
+  get_filename_component(_name "${_src}" NAME_WE)
+  add_executable(${_name} ${_src})
+  target_compile_options(${_name} PRIVATE ${AEROSERV_WARNINGS} -Wno-missing-prototypes)
+  target_compile_definitions(${_name} PRIVATE _POSIX_C_SOURCE=200809L
+    AEROSERV_TEST_DATA="${AEROSERV_TEST_DATA}" AEROSERV_SHARED_DATA="${AEROSERV_SHARED_DATA}")
+  target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+  target_link_libraries(${_name} PRIVATE aeroserv_static PkgConfig::CMOCKA)
+  add_test(NAME unit.${_name} COMMAND ${_name})
+  set_tests_properties(unit.${_name} PROPERTIES LABELS unit
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endforeach()
+
+# Every public header compiles alone.
+file(GLOB _headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/aeroserv/*.h")
+set(_hdr_srcs "")
+foreach(_h ${_headers})
+  get_filename_component(_hn "${_h}" NAME_WE)
+  set(_hs "${CMAKE_CURRENT_BINARY_DIR}/header_alone_${_hn}.c")
+  file(WRITE "${_hs}.tmp" "#include \"aeroserv/${_hn}.h\"\nint aeroserv_header_alone_${_hn}(void);\nint aeroserv_header_alone_${_hn}(void) { return 0; }\n")
+  configure_file("${_hs}.tmp" "${_hs}" COPYONLY)
+  list(APPEND _hdr_srcs "${_hs}")
+endforeach()
+add_library(header_alone OBJECT ${_hdr_srcs})
+target_include_directories(header_alone PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(header_alone PRIVATE ${AEROSERV_WARNINGS})
+
+# Integration tests (real runs of the library and the program).
+file(GLOB _int_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/integration/itest_*.c")
+foreach(_src ${_int_tests})
+  get_filename_component(_name "${_src}" NAME_WE)
+  add_executable(${_name} ${_src})
+  target_compile_options(${_name} PRIVATE ${AEROSERV_WARNINGS} -Wno-missing-prototypes)
+  target_compile_definitions(${_name} PRIVATE _POSIX_C_SOURCE=200809L
+    AEROSERV_TEST_DATA="${AEROSERV_TEST_DATA}" AEROSERV_SHARED_DATA="${AEROSERV_SHARED_DATA}")
+  target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+  target_link_libraries(${_name} PRIVATE aeroserv_static PkgConfig::CMOCKA)
+  add_test(NAME integration.${_name} COMMAND ${_name})
+  set_tests_properties(integration.${_name} PROPERTIES LABELS integration
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endforeach()
+
+# Shell-driven tests: symbols, install/consumer, valgrind, the program.
+if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
+  add_test(NAME abi.exported_symbols
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_symbols.sh $<TARGET_FILE:aeroserv> $<TARGET_FILE:aeroserv_static>)
+  set_tests_properties(abi.exported_symbols PROPERTIES LABELS abi)
+  add_test(NAME install.consumer
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_CURRENT_BINARY_DIR}/install_check)
+  set_tests_properties(install.consumer PROPERTIES LABELS install RUN_SERIAL TRUE)
+  find_program(VALGRIND valgrind)
+  if(VALGRIND)
+    add_test(NAME valgrind.aeroserv_mesh
+      COMMAND ${VALGRIND} --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite
+              $<TARGET_FILE:aeroserv_app> mesh --quiet --no-png --output ${CMAKE_CURRENT_BINARY_DIR}/valgrind_out)
+    set_tests_properties(valgrind.aeroserv_mesh PROPERTIES LABELS valgrind)
+  endif()
+  file(GLOB _app_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/test_*.sh")
+  foreach(_src ${_app_tests})
+    get_filename_component(_name "${_src}" NAME_WE)
+    add_test(NAME app.${_name} COMMAND sh ${_src} $<TARGET_FILE:aeroserv_app>
+             ${CMAKE_CURRENT_BINARY_DIR}/app_${_name} ${PROJECT_SOURCE_DIR} ${AEROSERV_SHARED_DATA})
+    set_tests_properties(app.${_name} PROPERTIES LABELS app)
+  endforeach()
+endif()
+
+# Fuzz targets: tests/fuzz/fuzz_<parser>.c with a corpus in tests/fuzz/corpus/<parser>/.
+if(AEROSERV_FUZZ)
+  set(AEROSERV_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in the suite")
+  file(GLOB _fuzz CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.c")
+  foreach(_src ${_fuzz})
+    get_filename_component(_name "${_src}" NAME_WE)
+    string(REPLACE "fuzz_" "" _parser "${_name}")
+    add_executable(${_name} ${_src})
+    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+    target_compile_definitions(${_name} PRIVATE _POSIX_C_SOURCE=200809L)
+    target_compile_options(${_name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${_name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${_name} PRIVATE aeroserv_static)
+    add_test(NAME fuzz.${_parser}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_fuzz.sh $<TARGET_FILE:${_name}>
+              ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_parser} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${_parser}
+              ${AEROSERV_FUZZ_SECONDS})
+    set_tests_properties(fuzz.${_parser} PROPERTIES LABELS fuzz TIMEOUT 600)
+  endforeach()
+endif()
