@@ -48,7 +48,6 @@ if(AEROSERV_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "AEROSERV_FUZZ needs clang (CC=clang)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -83,11 +82,13 @@ endif()
 # Airfoil tables compiled in from data/airfoils/*.csv (never read at run time).
 file(GLOB AEROSERV_AIRFOIL_TABLES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/airfoils/*.csv")
 set(AEROSERV_TABLES_C "${CMAKE_CURRENT_BINARY_DIR}/generated/airfoil_tables.c")
+string(REPLACE ";" "|" _aeroserv_tables_arg "${AEROSERV_AIRFOIL_TABLES}")
 add_custom_command(OUTPUT ${AEROSERV_TABLES_C}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${AEROSERV_TABLES_C} "-DTABLES=${AEROSERV_AIRFOIL_TABLES}"
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AEROSERV_TABLES_C} "-DTABLES=${_aeroserv_tables_arg}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tables.cmake
   DEPENDS ${AEROSERV_AIRFOIL_TABLES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_tables.cmake
-  COMMENT "Embedding airfoil tables")
+  COMMENT "Embedding airfoil tables" VERBATIM)
+add_custom_target(aeroserv_tables DEPENDS ${AEROSERV_TABLES_C})
 target_sources(aeroserv_obj PRIVATE ${AEROSERV_TABLES_C})
 
 add_library(aeroserv SHARED $<TARGET_OBJECTS:aeroserv_obj>)
@@ -109,7 +110,10 @@ set_target_properties(aeroserv PROPERTIES
   VERSION ${AEROSERV_VERSION} SOVERSION ${AEROSERV_SOVERSION}
   C_VISIBILITY_PRESET hidden EXPORT_NAME aeroserv)
 set_target_properties(aeroserv_static PROPERTIES OUTPUT_NAME aeroserv EXPORT_NAME aeroserv_static)
-target_link_options(aeroserv PRIVATE "LINKER:--no-undefined")
+if(NOT AEROSERV_SANITIZE)
+  # (sanitizer runtimes are linked into executables only, so not under ASan)
+  target_link_options(aeroserv PRIVATE "LINKER:--no-undefined")
+endif()
 add_library(aeroserv::aeroserv ALIAS aeroserv)
 
 # ---- the aeroserv program ----
@@ -120,6 +124,17 @@ set_target_properties(aeroserv_app PROPERTIES OUTPUT_NAME aeroserv
 target_compile_options(aeroserv_app PRIVATE ${AEROSERV_WARNINGS})
 target_compile_definitions(aeroserv_app PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(aeroserv_app PRIVATE aeroserv ${AEROSERV_LIBM})
+
+# ---- examples: short programs on the public API, built and run by the suite ----
+file(GLOB AEROSERV_EXAMPLES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/examples/*.c")
+foreach(_src ${AEROSERV_EXAMPLES})
+  get_filename_component(_name "${_src}" NAME_WE)
+  add_executable(example_${_name} ${_src})
+  set_target_properties(example_${_name} PROPERTIES OUTPUT_NAME ${_name}
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+  target_compile_options(example_${_name} PRIVATE ${AEROSERV_WARNINGS})
+  target_link_libraries(example_${_name} PRIVATE aeroserv ${AEROSERV_LIBM})
+endforeach()
 
 # ---- install: headers, both libraries, pkg-config, CMake package ----
 install(DIRECTORY include/aeroserv DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
@@ -137,8 +152,22 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aeroservConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aeroservConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/aeroservConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aeroserv)
+# Relocatable: the prefix is found from the .pc file's own place (pkg-config's pcfiledir),
+# so `cmake --install --prefix P` anywhere gives a working aeroserv.pc.
+file(RELATIVE_PATH AEROSERV_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" AEROSERV_PC_TO_PREFIX "${AEROSERV_PC_TO_PREFIX}")
 configure_file(pkgconfig/aeroserv.pc.in ${CMAKE_CURRENT_BINARY_DIR}/aeroserv.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aeroserv.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- API reference (Doxygen) ----
+find_program(AEROSERV_DOXYGEN doxygen)
+if(AEROSERV_DOXYGEN)
+  set(AEROSERV_DOCS_OUT ${CMAKE_CURRENT_BINARY_DIR}/docs)
+  configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND ${CMAKE_COMMAND} -E make_directory ${AEROSERV_DOCS_OUT}
+    COMMAND ${AEROSERV_DOXYGEN} ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+    COMMENT "API reference in ${AEROSERV_DOCS_OUT}/html" VERBATIM)
+endif()
 
 if(AEROSERV_BUILD_TESTS)
   enable_testing()

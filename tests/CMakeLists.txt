@@ -58,6 +58,10 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_CURRENT_BINARY_DIR}/install_check)
   set_tests_properties(install.consumer PROPERTIES LABELS install RUN_SERIAL TRUE)
+  if(AEROSERV_DOXYGEN)
+    add_test(NAME docs.api COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target docs)
+    set_tests_properties(docs.api PROPERTIES LABELS docs)
+  endif()
   find_program(VALGRIND valgrind)
   if(VALGRIND)
     add_test(NAME valgrind.aeroserv_mesh
@@ -65,6 +69,9 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
               $<TARGET_FILE:aeroserv_app> mesh --quiet --no-png --output ${CMAKE_CURRENT_BINARY_DIR}/valgrind_out)
     set_tests_properties(valgrind.aeroserv_mesh PROPERTIES LABELS valgrind)
   endif()
+  add_test(NAME example.mesh_report_generated COMMAND example_mesh_report NACA2412)
+  add_test(NAME example.mesh_report_su2 COMMAND example_mesh_report ${AEROSERV_SHARED_DATA}/mesh_NACA0012_inv.su2)
+  set_tests_properties(example.mesh_report_generated example.mesh_report_su2 PROPERTIES LABELS example)
   file(GLOB _app_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/test_*.sh")
   foreach(_src ${_app_tests})
     get_filename_component(_name "${_src}" NAME_WE)
@@ -77,6 +84,16 @@ endif()
 # Fuzz targets: tests/fuzz/fuzz_<parser>.c with a corpus in tests/fuzz/corpus/<parser>/.
 if(AEROSERV_FUZZ)
   set(AEROSERV_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs in the suite")
+  # The library again, with coverage instrumentation for libFuzzer (the other targets
+  # of this build use the plain sanitizer objects).
+  set_source_files_properties(${AEROSERV_TABLES_C} PROPERTIES GENERATED TRUE)
+  add_library(aeroserv_fuzzlib STATIC ${AEROSERV_LIB_SOURCES} ${AEROSERV_TABLES_C})
+  add_dependencies(aeroserv_fuzzlib aeroserv_tables)
+  target_include_directories(aeroserv_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+  target_compile_definitions(aeroserv_fuzzlib PRIVATE AEROSERV_BUILDING _POSIX_C_SOURCE=200809L)
+  target_compile_options(aeroserv_fuzzlib PRIVATE ${AEROSERV_WARNINGS} -fsanitize=fuzzer-no-link)
+  target_link_libraries(aeroserv_fuzzlib PUBLIC PkgConfig::OPENBLAS PkgConfig::LAPACKE PkgConfig::INIH m)
   file(GLOB _fuzz CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.c")
   foreach(_src ${_fuzz})
     get_filename_component(_name "${_src}" NAME_WE)
@@ -86,10 +103,10 @@ if(AEROSERV_FUZZ)
     target_compile_definitions(${_name} PRIVATE _POSIX_C_SOURCE=200809L)
     target_compile_options(${_name} PRIVATE -fsanitize=fuzzer)
     target_link_options(${_name} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(${_name} PRIVATE aeroserv_static)
+    target_link_libraries(${_name} PRIVATE aeroserv_fuzzlib)
     add_test(NAME fuzz.${_parser}
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_fuzz.sh $<TARGET_FILE:${_name}>
-              ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_parser} ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${_parser}
+              ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_parser} ${CMAKE_CURRENT_BINARY_DIR}/fuzzwork_${_parser}
               ${AEROSERV_FUZZ_SECONDS})
     set_tests_properties(fuzz.${_parser} PROPERTIES LABELS fuzz TIMEOUT 600)
   endforeach()

@@ -8,6 +8,15 @@
 #include <stddef.h>
 
 /* ---- symbol visibility --------------------------------------------------- */
+/**
+ * @def AEROSERV_API
+ * @brief Marks a function exported from the shared library.
+ *
+ * Default visibility on GCC and Clang (the library is built with hidden visibility);
+ * on Windows dllexport when AEROSERV_BUILDING is defined (building the library),
+ * dllimport when AEROSERV_USING_SHARED is defined (using the DLL), otherwise empty.
+ * @since 0.1
+ */
 #if defined(_WIN32) || defined(__CYGWIN__)
 #  if defined(AEROSERV_BUILDING)
 #    define AEROSERV_API __declspec(dllexport)
@@ -22,6 +31,14 @@
 #  define AEROSERV_API
 #endif
 
+/**
+ * @def AEROSERV_DEPRECATED(msg)
+ * @brief Marks a declaration as deprecated; use of it warns with @p msg (e.g. "use X").
+ *
+ * Expands to the compiler's deprecated attribute on GCC and Clang, to nothing elsewhere.
+ * Deprecated calls stay until the next major version.
+ * @since 0.1
+ */
 #if defined(__GNUC__) || defined(__clang__)
 #  define AEROSERV_DEPRECATED(msg) __attribute__((deprecated(msg)))
 #else
@@ -71,6 +88,7 @@ AEROSERV_API const char *aeroserv_strerror(aeroserv_status status);
 
 /**
  * @brief Symbolic name of a status code, e.g. "AEROSERV_ERR_PARSE".
+ * @param[in] status any value, known or not.
  * @return static text; "AEROSERV_UNKNOWN_STATUS" for unknown values.
  * @note Thread-safe; never allocates. @since 0.1
  */
@@ -86,9 +104,13 @@ typedef enum aeroserv_log_level {
 
 /**
  * @brief Optional per-handle log callback. The library never prints.
- * @param user    the pointer given with the callback.
- * @param level   severity.
- * @param message NUL-terminated text, valid only during the call.
+ *
+ * Called synchronously, in the thread and during the library call that produced the
+ * message; the text of each recorded failure is passed at AEROSERV_LOG_ERROR.
+ * @param[in] user    the pointer given with the callback (the params' log_user).
+ * @param[in] level   severity.
+ * @param[in] message NUL-terminated text, valid only during the call (copy it to keep it).
+ * @since 0.1
  */
 typedef void (*aeroserv_log_fn)(void *user, aeroserv_log_level level, const char *message);
 

@@ -9,17 +9,20 @@
 
 #include "aeroserv/common.h"
 
+/** @brief Major version of these headers; from 1.0 on, the same major means the same ABI. @since 0.1 */
 #define AEROSERV_VERSION_MAJOR 0
+/** @brief Minor version of these headers (before 1.0 each minor is a new ABI, SONAME 0.minor). @since 0.1 */
 #define AEROSERV_VERSION_MINOR 1
+/** @brief Patch version of these headers (fixes only, no interface change). @since 0.1 */
 #define AEROSERV_VERSION_PATCH 0
 
-/** major*10000 + minor*100 + patch. */
+/** @brief Version of these headers as one number: major*10000 + minor*100 + patch. @since 0.1 */
 #define AEROSERV_VERSION_NUMBER \
     (AEROSERV_VERSION_MAJOR * 10000 + AEROSERV_VERSION_MINOR * 100 + AEROSERV_VERSION_PATCH)
 
 #define AEROSERV__STR2(x) #x
 #define AEROSERV__STR(x) AEROSERV__STR2(x)
-/** "major.minor.patch". */
+/** @brief Version of these headers as a string literal, "major.minor.patch". @since 0.1 */
 #define AEROSERV_VERSION_STRING                                                     \
     AEROSERV__STR(AEROSERV_VERSION_MAJOR) "." AEROSERV__STR(AEROSERV_VERSION_MINOR) \
     "." AEROSERV__STR(AEROSERV_VERSION_PATCH)

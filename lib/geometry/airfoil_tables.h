@@ -1,4 +1,4 @@
-/* Tabulated sections compiled in from data/airfoils/*.csv (see cmake/embed_tables.cmake). */
+/* Tabulated sections compiled in from data/airfoils (see cmake/embed_tables.cmake). */
 #ifndef AEROSERV_AIRFOIL_TABLES_H
 #define AEROSERV_AIRFOIL_TABLES_H
 

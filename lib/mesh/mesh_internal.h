@@ -75,6 +75,11 @@ typedef struct aeroserv__build_opts {
 aeroserv_status aeroserv__mesh_build(aeroserv__err *e, aeroserv__rawmesh *raw,
                                      const aeroserv__build_opts *opts, aeroserv_mesh **out);
 
+/* VTU writer with given node coordinates (a moved grid); errors recorded in err. */
+aeroserv_status aeroserv__mesh_write_vtu_coords(const aeroserv_mesh *m, aeroserv__err *err, const char *path,
+                                                const double *x, const double *y, const aeroserv_mesh_field *fields,
+                                                size_t n_fields);
+
 /* SU2 writer on a built mesh. */
 aeroserv_status aeroserv__su2_write(aeroserv__err *e, const aeroserv_mesh *m, const char *path);
 

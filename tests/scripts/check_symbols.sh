@@ -10,8 +10,10 @@ fi
 n=$(nm -D --defined-only "$so" | grep -c ' T aeroserv_' || true)
 echo "exported functions: $n (all aeroserv_)"
 [ "$n" -gt 0 ] || { echo "no exported function"; exit 1; }
-# writable data (B, D, b, d, C) in our own objects
-data=$(nm "$a" 2>/dev/null | awk '$2 ~ /^[BDbdC]$/ {print $3}' | grep -v '^__' || true)
+# writable data (.data, .bss, common) in our own objects; .data.rel.ro (const tables
+# of pointers, read-only after relocation) is not writable
+data=$(objdump -t "$a" 2>/dev/null | awk '$0 ~ /[ \t]O[ \t]/ || $0 ~ /\*COM\*/' |
+       grep -E '[[:space:]](\.data|\.bss|\*COM\*)([.[:space:]]|$)' | grep -v '\.data\.rel\.ro' || true)
 if [ -n "$data" ]; then
   echo "writable global or static data in the library:"; echo "$data"; exit 1
 fi

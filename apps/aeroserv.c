@@ -1,0 +1,89 @@
+/* aeroserv: the single command-line program of libaeroserv. */
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: aeroserv <command> [case.ini] [options]\n"
+            "\n"
+            "commands:\n"
+            "  mesh       generate or read the mesh of a case; print its quality report;\n"
+            "             write mesh.vtu (ParaView) and mesh_near.png, mesh_far.png (gnuplot)\n"
+            "  case       --doc [FILE]: write the case-file reference (Markdown);\n"
+            "             --write FILE: write the case (defaults + file + --set) as INI\n"
+            "  version    print the library version\n"
+            "  help       this text\n"
+            "\n"
+            "options:\n"
+            "  --set section.key=value   override a case-file key (repeatable)\n"
+            "  --output DIR              output directory (overrides [output] dir)\n"
+            "  --quiet                   print nothing but errors\n"
+            "  --no-png                  do not call gnuplot\n"
+            "\n"
+            "Without a case file the built-in defaults are used (docs/cases.md).\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (aeroserv_version() != AEROSERV_VERSION_NUMBER)
+        fprintf(stderr, "aeroserv: warning: built with headers %s, running library %s\n", AEROSERV_VERSION_STRING,
+                aeroserv_version_string());
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    app_options o;
+    memset(&o, 0, sizeof o);
+    o.command = argv[1];
+    char *rest[256];
+    int nrest = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--set") == 0 || strncmp(a, "--set=", 6) == 0) {
+            const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v) {
+                app_error("--set needs section.key=value");
+                return 2;
+            }
+            if (o.n_sets == APP_MAX_SETS) {
+                app_error("too many --set options (at most %d)", APP_MAX_SETS);
+                return 2;
+            }
+            o.sets[o.n_sets++] = v;
+        } else if (strcmp(a, "--output") == 0 || strcmp(a, "-o") == 0) {
+            if (i + 1 >= argc) {
+                app_error("%s needs a directory", a);
+                return 2;
+            }
+            o.output = argv[++i];
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            o.quiet = 1;
+        } else if (strcmp(a, "--no-png") == 0) {
+            o.no_png = 1;
+        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (a[0] != '-' && !o.case_path && strcmp(o.command, "case") != 0) {
+            o.case_path = a;
+        } else if (nrest < 256) {
+            rest[nrest++] = argv[i];
+        }
+    }
+    o.argc = nrest;
+    o.argv = rest;
+    if (strcmp(o.command, "mesh") == 0) return cmd_mesh(&o);
+    if (strcmp(o.command, "case") == 0) return cmd_case(&o);
+    if (strcmp(o.command, "version") == 0 || strcmp(o.command, "--version") == 0) {
+        printf("aeroserv %s\n", aeroserv_version_string());
+        return 0;
+    }
+    if (strcmp(o.command, "help") == 0 || strcmp(o.command, "--help") == 0 || strcmp(o.command, "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    app_error("unknown command '%s' (try 'aeroserv help')", o.command);
+    return 2;
+}
