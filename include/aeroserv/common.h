@@ -71,7 +71,7 @@ extern "C" {
     X(AEROSERV_ERR_NOT_FOUND, -13, "no such item")                               \
     X(AEROSERV_ERR_UNSUPPORTED, -14, "unsupported feature or format")
 
-/** @brief Status returned by every fallible call. AEROSERV_OK is 0; failures are negative. */
+/** @brief Status returned by every fallible call. AEROSERV_OK is 0; failures are negative. @since 0.1 */
 typedef enum aeroserv_status {
 #define AEROSERV__STATUS_ENUM(sym, val, msg) sym = val,
     AEROSERV_STATUS_LIST(AEROSERV__STATUS_ENUM)
@@ -94,7 +94,7 @@ AEROSERV_API const char *aeroserv_strerror(aeroserv_status status);
  */
 AEROSERV_API const char *aeroserv_status_name(aeroserv_status status);
 
-/** @brief Severity of a log message. */
+/** @brief Severity of a log message. @since 0.1 */
 typedef enum aeroserv_log_level {
     AEROSERV_LOG_ERROR = 0,
     AEROSERV_LOG_WARNING = 1,
@@ -114,7 +114,7 @@ typedef enum aeroserv_log_level {
  */
 typedef void (*aeroserv_log_fn)(void *user, aeroserv_log_level level, const char *message);
 
-/** @brief Maximum length (with NUL) of a handle's last-error text. */
+/** @brief Maximum length (with NUL) of a handle's last-error text. @since 0.1 */
 #define AEROSERV_ERROR_TEXT_MAX 512
 
 #ifdef __cplusplus

@@ -25,27 +25,27 @@ typedef struct aeroserv_mesh aeroserv_mesh;
 /** @brief Opaque airfoil section handle (declared in geometry.h; forward-declared here). @since 0.1 */
 typedef struct aeroserv_airfoil aeroserv_airfoil;
 
-/** @brief Boundary condition kind a marker maps to. */
+/** @brief Boundary condition kind a marker maps to. @since 0.1 */
 typedef enum aeroserv_bc {
     AEROSERV_BC_NONE = 0,     /**< not mapped (refused by the flow solver) */
     AEROSERV_BC_WALL = 1,     /**< airfoil surface: flow tangency */
     AEROSERV_BC_FARFIELD = 2  /**< characteristic far field */
 } aeroserv_bc;
 
-/** @brief Cell shapes. */
+/** @brief Cell shapes. @since 0.1 */
 typedef enum aeroserv_cell_type {
     AEROSERV_CELL_TRIANGLE = 0, /**< 3-node triangle */
     AEROSERV_CELL_QUAD = 1      /**< 4-node quadrilateral */
 } aeroserv_cell_type;
 
-/** @brief Mesh file formats. */
+/** @brief Mesh file formats. @since 0.1 */
 typedef enum aeroserv_mesh_format {
     AEROSERV_MESH_FORMAT_AUTO = 0, /**< from the extension: .su2, .msh */
     AEROSERV_MESH_FORMAT_SU2 = 1,  /**< SU2 native, 2-D */
     AEROSERV_MESH_FORMAT_GMSH = 2  /**< Gmsh ASCII 2.2 or 4.1 */
 } aeroserv_mesh_format;
 
-/** @brief Parameters of the O-mesh generator. Initialise with aeroserv_mesh_gen_params_init(). */
+/** @brief Parameters of the O-mesh generator. Initialise with aeroserv_mesh_gen_params_init(). @since 0.1 */
 typedef struct aeroserv_mesh_gen_params {
     size_t struct_size;     /**< set by params_init; fields beyond it are not read */
     const aeroserv_airfoil *airfoil; /**< section (borrowed during create only); required */
@@ -67,7 +67,7 @@ typedef struct aeroserv_mesh_gen_params {
     size_t error_text_size; /**< its size in bytes (0 = none) */
 } aeroserv_mesh_gen_params;
 
-/** @brief Parameters of the mesh readers. Initialise with aeroserv_mesh_read_params_init(). */
+/** @brief Parameters of the mesh readers. Initialise with aeroserv_mesh_read_params_init(). @since 0.1 */
 typedef struct aeroserv_mesh_read_params {
     size_t struct_size;            /**< set by params_init; fields beyond it are not read */
     const char *path;              /**< file to read (required) */
@@ -87,23 +87,34 @@ typedef struct aeroserv_mesh_read_params {
 
 /** @brief Sizes of a mesh. @since 0.1 */
 typedef struct aeroserv_mesh_counts {
-    size_t n_nodes,           /**< nodes */
-        n_cells,              /**< cells, triangles and quadrilaterals */
-        n_triangles,          /**< triangular cells */
-        n_quads,              /**< quadrilateral cells */
-        n_edges;              /**< edges (each carries one dual face) */
+    /** @var aeroserv_mesh_counts::n_nodes
+     *  @brief Number of nodes. */
+    /** @var aeroserv_mesh_counts::n_cells
+     *  @brief Number of cells, triangles and quadrilaterals. */
+    /** @var aeroserv_mesh_counts::n_triangles
+     *  @brief Number of triangular cells. */
+    /** @var aeroserv_mesh_counts::n_quads
+     *  @brief Number of quadrilateral cells. */
+    /** @var aeroserv_mesh_counts::n_edges
+     *  @brief Number of edges, each with one dual face. */
+    size_t n_nodes, n_cells, n_triangles, n_quads, n_edges;
     size_t n_boundary_faces;  /**< boundary edges, all markers */
-    size_t n_wall_nodes,      /**< nodes on wall markers */
-        n_farfield_nodes;     /**< nodes on far-field markers */
-    size_t n_markers;         /**< boundary markers */
+    /** @var aeroserv_mesh_counts::n_wall_nodes
+     *  @brief Number of nodes on wall markers. */
+    /** @var aeroserv_mesh_counts::n_farfield_nodes
+     *  @brief Number of nodes on far-field markers. */
+    size_t n_wall_nodes, n_farfield_nodes;
+    size_t n_markers;         /**< number of boundary markers */
 } aeroserv_mesh_counts;
 
-/** @brief Quality report. */
+/** @brief Quality report. @since 0.1 */
 typedef struct aeroserv_mesh_quality {
-    double min_area,            /**< smallest cell area, chords^2 */
-        max_area;               /**< largest cell area, chords^2 */
-    double min_edge,            /**< shortest edge, chords */
-        max_edge;               /**< longest edge, chords */
+    /** @var aeroserv_mesh_quality::min_area
+     *  @brief Smallest cell area, chords^2. */
+    double min_area, max_area;  /**< largest cell area, chords^2 */
+    /** @var aeroserv_mesh_quality::min_edge
+     *  @brief Shortest edge length, chords. */
+    double min_edge, max_edge;  /**< longest edge, chords */
     double max_aspect;          /**< max over cells of longest edge^2 / (2 area) (1.15 equilateral) */
     double min_angle_deg;       /**< smallest interior cell angle, degrees */
     double domain_area;         /**< sum of cell areas, chords^2 */
@@ -111,7 +122,7 @@ typedef struct aeroserv_mesh_quality {
     size_t n_inverted;          /**< cells of non-positive area (a created mesh has 0) */
 } aeroserv_mesh_quality;
 
-/** @brief A node field for aeroserv_mesh_write_vtu(). */
+/** @brief A node field for aeroserv_mesh_write_vtu(). @since 0.1 */
 typedef struct aeroserv_mesh_field {
     const char *name;      /**< field name shown in ParaView */
     const double *values;  /**< n_nodes * n_components values, node-major */
