@@ -1,0 +1,238 @@
+/**
+ * @file flow.h
+ * @brief 2-D Euler flow on a moving, deforming mesh: node-centred edge-based central
+ *        scheme with JST dissipation, characteristic far field, ALE fluxes satisfying the
+ *        discrete geometric conservation law, five-stage Runge-Kutta (DESIGN.md §4).
+ *
+ * Units (DESIGN.md §2): lengths in chords, density in rho_inf, velocity in a_inf,
+ * pressure in rho_inf a_inf^2 (p_inf = 1/gamma), time in c/a_inf.
+ */
+#ifndef AEROSERV_FLOW_H
+#define AEROSERV_FLOW_H
+
+#include "aeroserv/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Opaque flow solver (state, grid metrics, scratch) on one mesh. */
+typedef struct aeroserv_flow aeroserv_flow;
+/** @brief Opaque mesh (see mesh.h). */
+typedef struct aeroserv_mesh aeroserv_mesh;
+
+/** @brief Parameters of aeroserv_flow_create(). Initialise with aeroserv_flow_params_init(). */
+typedef struct aeroserv_flow_params {
+    size_t struct_size;      /**< set by params_init; fields beyond it are not read */
+    /** Mesh (borrowed: must outlive the flow). Its wall and far-field markers must be
+     *  mapped; its coordinates are the flow's initial grid. */
+    const aeroserv_mesh *mesh;
+    double mach;        /**< freestream Mach number, 0 < M < 5 (default 0.8) */
+    double alpha_deg;   /**< freestream angle of attack, degrees, |alpha| < 90 (default 0) */
+    double gamma;       /**< ratio of specific heats, 1 < gamma <= 3 (default 1.4) */
+    double k2;          /**< JST second-difference coefficient, >= 0 (default 1/2) */
+    double k4;          /**< JST fourth-difference coefficient, >= 0 (default 1/64) */
+    double cfl;         /**< CFL number, 0 < cfl <= 100 (default 2.5; steady local time steps and
+                             aeroserv_flow_get_stable_dt) */
+    double irs_eps;     /**< implicit residual smoothing coefficient, >= 0 (default 0 = off);
+                             steady Runge-Kutta solves only */
+    int irs_sweeps;     /**< Jacobi sweeps of the smoothing (default 2) */
+    double moment_x;    /**< moment reference point x, chords (default 0.25) */
+    double moment_y;    /**< moment reference point y (default 0) */
+    double hinge_x;     /**< flap hinge x in the initial grid; wall faces aft of it form the
+                             flap for C_h (default 0.75; >= 1 = no flap) */
+    double hinge_y;     /**< hinge y in the initial grid (default 0) */
+    /** Test mode: wall markers take the far-field (freestream) condition instead of flow
+     *  tangency, for the freestream-preservation check on moving meshes. Default 0. */
+    int wall_as_farfield;
+    aeroserv_log_fn log;     /**< optional log callback */
+    void *log_user;          /**< its user pointer */
+    char *error_text;        /**< optional buffer for a failed create's message */
+    size_t error_text_size;  /**< its size in bytes */
+} aeroserv_flow_params;
+
+/** @brief Integrated loads (coefficients on q_inf c, moments on q_inf c^2). */
+typedef struct aeroserv_flow_loads {
+    double cl;  /**< lift, normal to the freestream, positive up */
+    double cd;  /**< drag, along the freestream */
+    double cm;  /**< moment about the moment point, positive nose-up */
+    double ch;  /**< flap hinge moment about the hinge, positive trailing-edge down */
+    double cx;  /**< force coefficient along x */
+    double cy;  /**< force coefficient along y */
+} aeroserv_flow_loads;
+
+/** @brief Node fields for aeroserv_flow_get_field(). */
+typedef enum aeroserv_field {
+    AEROSERV_FIELD_DENSITY = 0,
+    AEROSERV_FIELD_VELOCITY_X = 1,
+    AEROSERV_FIELD_VELOCITY_Y = 2,
+    AEROSERV_FIELD_PRESSURE = 3,
+    AEROSERV_FIELD_MACH = 4,
+    AEROSERV_FIELD_CP = 5,
+    AEROSERV_FIELD_ENTROPY = 6,  /**< (p/p_inf)/(rho/rho_inf)^gamma - 1 */
+    AEROSERV_FIELD_MOMENTUM_X = 7,
+    AEROSERV_FIELD_MOMENTUM_Y = 8,
+    AEROSERV_FIELD_ENERGY = 9    /**< total energy per volume rho E */
+} aeroserv_field;
+
+/** @brief Options of aeroserv_flow_solve_steady(). */
+typedef struct aeroserv_flow_steady_opts {
+    size_t struct_size;      /**< set by steady_opts_init */
+    int max_iter;            /**< iteration limit (default 20000) */
+    double orders;           /**< stop when the density residual fell this many orders (10) */
+    double load_tol;         /**< also stop when C_l, C_d, C_m changed less than this over
+                                  load_window iterations (0 = off, default 0) */
+    int load_window;         /**< window of the load criterion (default 200) */
+    /** Optional progress callback, called every progress_every iterations; a non-zero
+     *  return stops the solve (AEROSERV_ERR_STATE). */
+    int (*progress)(void *user, int iter, double log10_residual_drop, const aeroserv_flow_loads *loads);
+    void *progress_user;     /**< user pointer of the progress callback */
+    int progress_every;      /**< default 50 */
+} aeroserv_flow_steady_opts;
+
+/** @brief What a steady solve did. */
+typedef struct aeroserv_flow_steady_report {
+    int iterations;          /**< iterations done */
+    double residual0;        /**< RMS density residual of the first iteration */
+    double residual;         /**< last RMS density residual */
+    double orders;           /**< log10(residual0 / residual) */
+    int converged;           /**< 1 if a stopping criterion was met */
+} aeroserv_flow_steady_report;
+
+/**
+ * @brief Grid motion for a time-accurate step: fill the node coordinates at stage time
+ *        t (the caller's deformer), given the flow state of the previous stage.
+ * @param user   the pointer given to aeroserv_flow_step().
+ * @param stage  1..5.
+ * @param t      stage time t_n + alpha_stage * dt.
+ * @param flow   the flow at the previous stage (const getters, loads).
+ * @param x,y    n_nodes coordinates to fill (preset to the previous stage's).
+ * @return AEROSERV_OK or a failure that aborts the step (state restored).
+ */
+typedef aeroserv_status (*aeroserv_flow_motion_fn)(void *user, int stage, double t, const aeroserv_flow *flow,
+                                                   double *x, double *y);
+
+/** @brief Defaults. @since 0.1 */
+AEROSERV_API void aeroserv_flow_params_init(aeroserv_flow_params *p);
+/** @brief Defaults. @since 0.1 */
+AEROSERV_API void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o);
+
+/**
+ * @brief Create a flow on a mesh, initialised to the freestream.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG; AEROSERV_ERR_OUT_OF_RANGE (a parameter,
+ *         named with its value); AEROSERV_ERR_BAD_MESH (no wall, no far field, unmapped
+ *         marker); AEROSERV_ERR_NO_MEMORY.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flow **out);
+
+/** @brief Destroy (NULL accepted); the mesh is not touched. @since 0.1 */
+AEROSERV_API void aeroserv_flow_destroy(aeroserv_flow *flow);
+
+/** @brief Latest failure text ("" if none). @since 0.1 */
+AEROSERV_API const char *aeroserv_flow_last_error(const aeroserv_flow *flow);
+
+/** @brief Back to the freestream on the initial grid, time 0 (no reallocation). @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_flow_reset(aeroserv_flow *flow);
+
+/**
+ * @brief Converge a steady solution (local time steps, residual smoothing).
+ * @param[in,out] flow the flow; its state is the initial guess and the result.
+ * @param[in] opts   options (NULL = defaults).
+ * @param[out] report what happened (may be NULL).
+ * @return AEROSERV_OK (converged); AEROSERV_ERR_NOT_CONVERGED (iteration limit, the state
+ *         is the last iterate); AEROSERV_ERR_NONPHYSICAL (breakdown: message names node,
+ *         coordinates and state; the last good state is kept); AEROSERV_ERR_STATE
+ *         (stopped by the progress callback).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *flow, const aeroserv_flow_steady_opts *opts,
+                                                        aeroserv_flow_steady_report *report);
+
+/**
+ * @brief Largest stable global time step for the current state and grid: CFL times the
+ *        smallest node ratio of dual area to summed spectral radii.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *flow, double *dt);
+
+/**
+ * @brief One time-accurate step of size dt (five Runge-Kutta stages, dissipation at the
+ *        first two). If @p motion is not NULL it is called at each stage for the grid at
+ *        that stage; ALE fluxes use the areas swept between the step's start and each
+ *        stage, so uniform flow stays uniform on any moving grid (discrete GCL).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (dt <= 0 or not finite);
+ *         AEROSERV_ERR_NONPHYSICAL (breakdown: node, coordinates and state in the
+ *         message; state and grid of the step's start restored); a failure of @p motion.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_step(aeroserv_flow *flow, double dt, aeroserv_flow_motion_fn motion,
+                                                void *user);
+
+/** @brief Simulated flow time. @since 0.1 */
+AEROSERV_API double aeroserv_flow_get_time(const aeroserv_flow *flow);
+
+/** @brief Loads of the current state on the current grid. @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_flow_get_loads(const aeroserv_flow *flow, aeroserv_flow_loads *loads);
+
+/**
+ * @brief Move the moment point and the hinge (they follow the body in coupled runs).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_set_reference_points(aeroserv_flow *flow, double moment_x,
+                                                                double moment_y, double hinge_x, double hinge_y);
+
+/**
+ * @brief A node field into a caller array of n = n_nodes values.
+ * @return AEROSERV_OK, AEROSERV_ERR_INVALID_ARG (unknown field), AEROSERV_ERR_SIZE_MISMATCH.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_field(const aeroserv_flow *flow, aeroserv_field field,
+                                                     double *out, size_t n);
+
+/** @brief Current grid coordinates (n = n_nodes). @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_flow_get_grid(const aeroserv_flow *flow, double *x, double *y, size_t n);
+
+/**
+ * @brief Wall pressure coefficient in wall order (from the trailing edge counter-clockwise,
+ *        aeroserv_mesh_get_wall_nodes), with the wall nodes' current coordinates.
+ * @param[in]  flow the flow.
+ * @param[out] x,y  wall node coordinates (may be NULL).
+ * @param[out] cp   pressure coefficients (p - p_inf)/q_inf (may be NULL).
+ * @param[in]  n    number of wall nodes.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_wall_cp(const aeroserv_flow *flow, double *x, double *y,
+                                                       double *cp, size_t n);
+
+/**
+ * @brief Set the conservative state (rho, rho u, rho v, rho E per node, SoA, n each).
+ * @return also AEROSERV_ERR_NONPHYSICAL for a non-positive density or pressure (node named).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_set_state(aeroserv_flow *flow, const double *rho, const double *mx,
+                                                     const double *my, const double *e, size_t n);
+
+/** @brief Get the conservative state (SoA, n = n_nodes each). @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_flow_get_state(const aeroserv_flow *flow, double *rho, double *mx,
+                                                     double *my, double *e, size_t n);
+
+/**
+ * @brief RMS of the density residual R/V of the current state and grid (a steady-state
+ *        measure; zero for uniform flow on any grid with the far-field condition).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_residual(aeroserv_flow *flow, double *rms);
+
+/**
+ * @brief Write the fields (rho, u, v, p, Mach, Cp, entropy deviation) on the current grid
+ *        as VTU, atomically.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_write_vtu(aeroserv_flow *flow, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROSERV_FLOW_H */

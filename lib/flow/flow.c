@@ -1,0 +1,705 @@
+/* Flow solver handle: creation, steady solve, time-accurate step, loads, fields. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../mesh/mesh_internal.h"
+#include "flow_internal.h"
+
+#define PI 3.14159265358979323846
+
+static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
+
+void aeroserv_flow_params_init(aeroserv_flow_params *p)
+{
+    if (!p) return;
+    memset(p, 0, sizeof *p);
+    p->struct_size = sizeof *p;
+    p->mach = 0.8;
+    p->alpha_deg = 0.0;
+    p->gamma = 1.4;
+    p->k2 = 0.5;
+    p->k4 = 1.0 / 64.0;
+    p->cfl = 2.5;
+    p->irs_eps = 0.0;
+    p->irs_sweeps = 2;
+    p->moment_x = 0.25;
+    p->moment_y = 0.0;
+    p->hinge_x = 0.75;
+    p->hinge_y = 0.0;
+}
+
+void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->max_iter = 20000;
+    o->orders = 10.0;
+    o->load_tol = 0.0;
+    o->load_window = 200;
+    o->progress_every = 50;
+}
+
+void aeroserv_flow_destroy(aeroserv_flow *f)
+{
+    if (!f) return;
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        free(f->w[c]);
+        free(f->w0[c]);
+        free(f->res[c]);
+        free(f->dis[c]);
+        free(f->lap[c]);
+        free(f->tmp[c]);
+    }
+    free(f->u);
+    free(f->v);
+    free(f->p);
+    free(f->a);
+    free(f->snum);
+    free(f->sden);
+    free(f->lam);
+    free(f->dtl);
+    free(f->nnb);
+    free(f->cell_edge);
+    free(f->bf_kind);
+    free(f->bf_slot);
+    free(f->xi);
+    free(f->yi);
+    free(f->x);
+    free(f->y);
+    free(f->x0);
+    free(f->y0);
+    free(f->xs);
+    free(f->ys);
+    free(f->enx);
+    free(f->eny);
+    free(f->se);
+    free(f->vol);
+    free(f->vol0);
+    aeroserv__bnodes *b[2] = {&f->wall, &f->far};
+    for (int s = 0; s < 2; s++) {
+        free(b[s]->node);
+        free(b[s]->nx);
+        free(b[s]->ny);
+        free(b[s]->sw);
+    }
+    free(f->flap_face);
+    free(f);
+}
+
+const char *aeroserv_flow_last_error(const aeroserv_flow *f) { return f ? f->err.text : ""; }
+
+static void set_freestream(aeroserv_flow *f)
+{
+    double M = f->mach, g = f->gamma;
+    f->uinf = M * cos(f->alpha);
+    f->vinf = M * sin(f->alpha);
+    f->pinf = 1.0 / g;
+    f->ainf = 1.0; /* a_inf is the velocity scale */
+    f->winf[0] = 1.0;
+    f->winf[1] = f->uinf;
+    f->winf[2] = f->vinf;
+    f->winf[3] = f->pinf / (g - 1.0) + 0.5 * (f->uinf * f->uinf + f->vinf * f->vinf);
+    for (int c = 0; c < AEROSERV__NV; c++)
+        for (size_t i = 0; i < f->nn; i++) f->w[c][i] = f->winf[c];
+}
+
+/* Static metrics of the current grid. */
+static void static_metrics(aeroserv_flow *f)
+{
+    aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+    f->moving = 0;
+}
+
+#define FAILP(st, ...)                                  \
+    do {                                                \
+        status = aeroserv__fail(&e, st, __VA_ARGS__);   \
+        goto fail;                                      \
+    } while (0)
+
+static int cmp_u64(const void *a, const void *b)
+{
+    unsigned long long x = *(const unsigned long long *)a, y = *(const unsigned long long *)b;
+    return (x > y) - (x < y);
+}
+
+aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flow **out)
+{
+    aeroserv__err e;
+    aeroserv__err_init(&e, NULL, NULL);
+    if (!out) return AEROSERV_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!p || p->struct_size < offsetof(aeroserv_flow_params, error_text_size) + sizeof(size_t))
+        return AEROSERV_ERR_INVALID_ARG;
+    aeroserv__err_init(&e, p->log, p->log_user);
+    aeroserv_status status = AEROSERV_OK;
+    aeroserv_flow *f = NULL;
+    unsigned long long *keys = NULL;
+    const aeroserv_mesh *m = p->mesh;
+    if (!m) FAILP(AEROSERV_ERR_INVALID_ARG, "flow: no mesh given");
+    if (!(isfinite(p->mach) && p->mach > 0 && p->mach < 5))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: mach = %g: out of range (0, 5)", p->mach);
+    if (!(isfinite(p->alpha_deg) && fabs(p->alpha_deg) < 90))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: alpha_deg = %g: out of range (-90, 90)", p->alpha_deg);
+    if (!(isfinite(p->gamma) && p->gamma > 1 && p->gamma <= 3))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: gamma = %g: out of range (1, 3]", p->gamma);
+    if (!(isfinite(p->cfl) && p->cfl > 0 && p->cfl <= 100))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: cfl = %g: out of range (0, 100]", p->cfl);
+    if (!(isfinite(p->k2) && p->k2 >= 0 && p->k2 <= 10))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: k2 = %g: out of range [0, 10]", p->k2);
+    if (!(isfinite(p->k4) && p->k4 >= 0 && p->k4 <= 1))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: k4 = %g: out of range [0, 1]", p->k4);
+    if (!(isfinite(p->irs_eps) && p->irs_eps >= 0 && p->irs_eps <= 10))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: irs_eps = %g: out of range [0, 10]", p->irs_eps);
+    if (p->irs_sweeps < 0 || p->irs_sweeps > 100)
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: irs_sweeps = %d: out of range [0, 100]", p->irs_sweeps);
+    if (!isfinite(p->moment_x) || !isfinite(p->moment_y) || !isfinite(p->hinge_x) || !isfinite(p->hinge_y))
+        FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: moment or hinge point not finite");
+    {
+        size_t nwall = 0, nfar = 0;
+        for (size_t k = 0; k < m->nmark; k++) {
+            if (m->markers[k].bc == AEROSERV_BC_NONE)
+                FAILP(AEROSERV_ERR_BAD_MESH,
+                      "flow: marker '%s' is mapped to no boundary condition (map it with wall_markers or "
+                      "farfield_markers)",
+                      m->markers[k].name);
+            if (m->markers[k].bc == AEROSERV_BC_WALL) nwall += m->markers[k].n_faces;
+            if (m->markers[k].bc == AEROSERV_BC_FARFIELD) nfar += m->markers[k].n_faces;
+        }
+        if (nwall == 0) FAILP(AEROSERV_ERR_BAD_MESH, "flow: the mesh has no wall marker");
+        if (nfar == 0) FAILP(AEROSERV_ERR_BAD_MESH, "flow: the mesh has no far-field marker");
+    }
+    f = calloc(1, sizeof *f);
+    if (!f) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+    f->err = e;
+    f->mesh = m;
+    f->nn = m->nn;
+    f->ne = m->ne;
+    f->nc = m->nc;
+    f->nbf = m->nbf;
+    f->mach = p->mach;
+    f->alpha = p->alpha_deg * PI / 180.0;
+    f->gamma = p->gamma;
+    f->k2 = p->k2;
+    f->k4 = p->k4;
+    f->cfl = p->cfl;
+    f->irs_eps = p->irs_eps;
+    f->irs_sweeps = p->irs_sweeps;
+    f->ref_x = p->moment_x;
+    f->ref_y = p->moment_y;
+    f->hinge_x = p->hinge_x;
+    f->hinge_y = p->hinge_y;
+    f->wall_as_farfield = p->wall_as_farfield;
+    f->edge = m->edge;
+    f->cell_nodes = m->cell_nodes;
+    f->cell_type = m->cell_type;
+    f->bf_nodes = m->bf_nodes;
+    const size_t nn = f->nn, ne = f->ne;
+    int ok = 1;
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        ok &= (f->w[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->w0[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->res[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->dis[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->lap[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->tmp[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    }
+    double **nodebufs[] = {&f->u, &f->v, &f->p, &f->a, &f->snum, &f->sden, &f->lam, &f->dtl, &f->xi, &f->yi,
+                           &f->x, &f->y, &f->x0, &f->y0, &f->xs, &f->ys, &f->vol, &f->vol0};
+    for (size_t k = 0; k < sizeof nodebufs / sizeof *nodebufs; k++)
+        ok &= (*nodebufs[k] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    ok &= (f->enx = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    ok &= (f->eny = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    ok &= (f->se = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    ok &= (f->nnb = aeroserv__calloc_array(nn, sizeof(int))) != NULL;
+    ok &= (f->cell_edge = aeroserv__malloc_array(4 * f->nc, sizeof(int))) != NULL;
+    ok &= (f->bf_kind = aeroserv__malloc_array(f->nbf, sizeof(int))) != NULL;
+    ok &= (f->bf_slot = aeroserv__malloc_array(2 * f->nbf, sizeof(int))) != NULL;
+    ok &= (f->flap_face = aeroserv__calloc_array(f->nbf, 1)) != NULL;
+    ok &= (keys = aeroserv__malloc_array(ne, sizeof *keys)) != NULL;
+    if (!ok) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+    memcpy(f->xi, m->x, nn * sizeof(double));
+    memcpy(f->yi, m->y, nn * sizeof(double));
+    memcpy(f->x, m->x, nn * sizeof(double));
+    memcpy(f->y, m->y, nn * sizeof(double));
+    /* cell -> edge map (edges are sorted by (i, j)) */
+    for (size_t k = 0; k < ne; k++) {
+        keys[k] = ((unsigned long long)(unsigned)f->edge[2 * k] << 32) | (unsigned)f->edge[2 * k + 1];
+        f->nnb[f->edge[2 * k]]++;
+        f->nnb[f->edge[2 * k + 1]]++;
+    }
+    for (size_t c = 0; c < f->nc; c++) {
+        const int *cn = f->cell_nodes + 4 * c;
+        int nv = f->cell_type[c] == AEROSERV_CELL_QUAD ? 4 : 3;
+        for (int v = 0; v < 4; v++) f->cell_edge[4 * c + (size_t)v] = -1;
+        for (int v = 0; v < nv; v++) {
+            int a = cn[v], b = cn[(v + 1) % nv];
+            unsigned long long key = ((unsigned long long)(unsigned)(a < b ? a : b) << 32) | (unsigned)(a < b ? b : a);
+            unsigned long long *hit = bsearch(&key, keys, ne, sizeof *keys, cmp_u64);
+            f->cell_edge[4 * c + (size_t)v] = (int)(hit - keys);
+        }
+    }
+    /* boundary node lists per kind */
+    {
+        int *slot_w = aeroserv__malloc_array(nn, sizeof(int)), *slot_f = aeroserv__malloc_array(nn, sizeof(int));
+        if (!slot_w || !slot_f) {
+            free(slot_w);
+            free(slot_f);
+            FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+        }
+        for (size_t i = 0; i < nn; i++) slot_w[i] = slot_f[i] = -1;
+        size_t nw = 0, nf = 0;
+        for (size_t b = 0; b < f->nbf; b++) {
+            int kind = (int)m->markers[m->bf_marker[b]].bc;
+            if (kind == AEROSERV_BC_WALL && f->wall_as_farfield) kind = AEROSERV_BC_FARFIELD;
+            f->bf_kind[b] = kind;
+            int *slot = kind == AEROSERV_BC_WALL ? slot_w : slot_f;
+            size_t *cnt = kind == AEROSERV_BC_WALL ? &nw : &nf;
+            for (int s = 0; s < 2; s++) {
+                int i = f->bf_nodes[2 * b + (size_t)s];
+                if (slot[i] < 0) slot[i] = (int)(*cnt)++;
+                f->bf_slot[2 * b + (size_t)s] = slot[i];
+            }
+            if (m->markers[m->bf_marker[b]].bc == AEROSERV_BC_WALL) {
+                int a = f->bf_nodes[2 * b], c = f->bf_nodes[2 * b + 1];
+                f->flap_face[b] = 0.5 * (m->x[a] + m->x[c]) > f->hinge_x ? 2 : 1; /* 1 wall, 2 flap */
+            }
+        }
+        aeroserv__bnodes *bl[2] = {&f->wall, &f->far};
+        size_t cnts[2] = {nw, nf};
+        int *slots[2] = {slot_w, slot_f};
+        for (int s = 0; s < 2; s++) {
+            aeroserv__bnodes *b = bl[s];
+            b->n = cnts[s];
+            b->node = aeroserv__malloc_array(b->n, sizeof(int));
+            b->nx = aeroserv__calloc_array(b->n, sizeof(double));
+            b->ny = aeroserv__calloc_array(b->n, sizeof(double));
+            b->sw = aeroserv__calloc_array(b->n, sizeof(double));
+            if (!b->node || !b->nx || !b->ny || !b->sw) ok = 0;
+            else
+                for (size_t i = 0; i < nn; i++)
+                    if (slots[s][i] >= 0) b->node[slots[s][i]] = (int)i;
+        }
+        free(slot_w);
+        free(slot_f);
+        if (!ok) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+    }
+    free(keys);
+    keys = NULL;
+    static_metrics(f);
+    set_freestream(f);
+    *out = f;
+    return AEROSERV_OK;
+fail:
+    free(keys);
+    aeroserv_flow_destroy(f);
+    aeroserv__export_error(&e, p ? p->error_text : NULL, p ? p->error_text_size : 0);
+    return status;
+}
+
+aeroserv_status aeroserv_flow_reset(aeroserv_flow *f)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    memcpy(f->x, f->xi, f->nn * sizeof(double));
+    memcpy(f->y, f->yi, f->nn * sizeof(double));
+    static_metrics(f);
+    set_freestream(f);
+    f->time = 0;
+    aeroserv__err_clear(&f->err);
+    return AEROSERV_OK;
+}
+
+static void copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n)
+{
+    for (int c = 0; c < AEROSERV__NV; c++) memcpy(dst[c], src[c], n * sizeof(double));
+}
+
+/* Implicit residual smoothing: Jacobi sweeps of (1 + eps n_i) R~_i - eps sum_j R~_j = R_i. */
+static void smooth_residual(aeroserv_flow *f)
+{
+    if (f->irs_eps <= 0 || f->irs_sweeps <= 0) return;
+    const double eps = f->irs_eps;
+    const size_t nn = f->nn, ne = f->ne;
+    double *acc = f->lap[0]; /* scratch: the Laplacians are not needed any more */
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        double *r = f->res[c], *r0 = f->dis[c] == NULL ? NULL : f->tmp[c];
+        memcpy(r0, r, nn * sizeof(double));
+        for (int s = 0; s < f->irs_sweeps; s++) {
+            memset(acc, 0, nn * sizeof(double));
+            for (size_t k = 0; k < ne; k++) {
+                int i = f->edge[2 * k], j = f->edge[2 * k + 1];
+                acc[i] += r[j];
+                acc[j] += r[i];
+            }
+            for (size_t i = 0; i < nn; i++) r[i] = (r0[i] + eps * acc[i]) / (1.0 + eps * f->nnb[i]);
+        }
+    }
+}
+
+static double rms_density_residual(const aeroserv_flow *f)
+{
+    double s = 0;
+    for (size_t i = 0; i < f->nn; i++) {
+        double r = f->res[0][i] / f->vol[i];
+        s += r * r;
+    }
+    return sqrt(s / (double)f->nn);
+}
+
+aeroserv_status aeroserv_flow_get_residual(aeroserv_flow *f, double *rms)
+{
+    if (!f || !rms) return AEROSERV_ERR_INVALID_ARG;
+    if (f->moving) static_metrics(f);
+    aeroserv__flow_primitives(f, f->w);
+    aeroserv__flow_dissipation(f, f->w, 0.0);
+    aeroserv__flow_residual(f, f->w, 0.0);
+    *rms = rms_density_residual(f);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *f, double *dt)
+{
+    if (!f || !dt) return AEROSERV_ERR_INVALID_ARG;
+    if (f->moving) static_metrics(f);
+    aeroserv__flow_primitives(f, f->w);
+    aeroserv__flow_dissipation(f, f->w, 0.0);
+    double m = INFINITY;
+    for (size_t i = 0; i < f->nn; i++) {
+        double d = f->vol[i] / f->lam[i];
+        if (d < m) m = d;
+    }
+    *dt = f->cfl * m;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow_steady_opts *opts,
+                                           aeroserv_flow_steady_report *rep)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    if (opts) {
+        size_t n = opts->struct_size < sizeof o ? opts->struct_size : sizeof o;
+        memcpy(&o, opts, n);
+        o.struct_size = sizeof o;
+    }
+    if (o.max_iter < 1) return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "steady: max_iter = %d < 1", o.max_iter);
+    if (!(o.orders > 0 && o.orders < 20))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "steady: orders = %g: out of range (0, 20)", o.orders);
+    if (o.progress_every < 1) o.progress_every = 50;
+    if (o.load_window < 2) o.load_window = 2;
+    if (f->moving) static_metrics(f);
+    aeroserv_flow_steady_report r = {0, 0, 0, 0, 0};
+    aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
+    aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};
+    int hist_iter = 0;
+    for (int it = 1; it <= o.max_iter; it++) {
+        copy_state(f->w0, f->w, f->nn);
+        for (int k = 0; k < 5; k++) {
+            aeroserv__flow_primitives(f, f->w);
+            if (k < 2) aeroserv__flow_dissipation(f, f->w, 0.0);
+            if (k == 0)
+                for (size_t i = 0; i < f->nn; i++) f->dtl[i] = f->cfl * f->vol[i] / f->lam[i];
+            aeroserv__flow_residual(f, f->w, 0.0);
+            if (k == 0) {
+                double res = rms_density_residual(f);
+                if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
+                r.residual = res;
+            }
+            smooth_residual(f);
+            const double ak = RK_ALPHA[k];
+            for (int c = 0; c < AEROSERV__NV; c++) {
+                double *w = f->w[c];
+                const double *w0 = f->w0[c], *R = f->res[c];
+                for (size_t i = 0; i < f->nn; i++) w[i] = w0[i] - ak * f->dtl[i] / f->vol[i] * R[i];
+            }
+        }
+        long bad = aeroserv__flow_find_bad(f, f->w);
+        if (bad >= 0) {
+            aeroserv_status bst = aeroserv__flow_breakdown(f, bad, f->w);
+            copy_state(f->w, f->w0, f->nn);
+            r.iterations = it;
+            if (rep) *rep = r;
+            return bst;
+        }
+        r.iterations = it;
+        r.orders = r.residual > 0 ? log10(r.residual0 / r.residual) : 20.0;
+        int done = r.orders >= o.orders;
+        aeroserv_flow_loads L;
+        int need_loads = o.load_tol > 0 || (o.progress && it % o.progress_every == 0);
+        if (need_loads) aeroserv_flow_get_loads(f, &L);
+        if (o.load_tol > 0 && it - hist_iter >= o.load_window) {
+            if (hist_iter > 0 && fabs(L.cl - hist.cl) < o.load_tol && fabs(L.cd - hist.cd) < o.load_tol &&
+                fabs(L.cm - hist.cm) < o.load_tol)
+                done = 1;
+            hist = L;
+            hist_iter = it;
+        }
+        if (o.progress && it % o.progress_every == 0) {
+            if (o.progress(o.progress_user, it, r.orders, &L)) {
+                r.converged = 0;
+                if (rep) *rep = r;
+                return aeroserv__fail(&f->err, AEROSERV_ERR_STATE, "steady: stopped by the progress callback at %d", it);
+            }
+        }
+        if (done) {
+            st = AEROSERV_OK;
+            r.converged = 1;
+            break;
+        }
+        if (!isfinite(r.residual)) break;
+    }
+    if (rep) *rep = r;
+    if (st != AEROSERV_OK)
+        return aeroserv__fail(&f->err, st, "steady: %.2f orders of residual drop after %d iterations (%g asked)",
+                              r.orders, r.iterations, o.orders);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_step(aeroserv_flow *f, double dt, aeroserv_flow_motion_fn motion, void *user)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (!(isfinite(dt) && dt > 0)) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "step: dt = %g: must be > 0", dt);
+    const size_t nn = f->nn;
+    if (!motion && f->moving) static_metrics(f);
+    copy_state(f->w0, f->w, nn);
+    memcpy(f->x0, f->x, nn * sizeof(double));
+    memcpy(f->y0, f->y, nn * sizeof(double));
+    memcpy(f->vol0, f->vol, nn * sizeof(double));
+    aeroserv_status st = AEROSERV_OK;
+    for (int k = 0; k < 5; k++) {
+        const double ak = RK_ALPHA[k], tau = ak * dt;
+        double inv_tau = 0.0;
+        if (motion) {
+            memcpy(f->xs, f->x, nn * sizeof(double));
+            memcpy(f->ys, f->y, nn * sizeof(double));
+            st = motion(user, k + 1, f->time + tau, f, f->xs, f->ys);
+            if (st != AEROSERV_OK) {
+                if (f->err.text[0] == '\0' || f->err.status != st)
+                    aeroserv__fail(&f->err, st, "step: the motion callback failed at stage %d: %s", k + 1,
+                                   aeroserv_strerror(st));
+                goto restore;
+            }
+            aeroserv__flow_metrics(f, f->x0, f->y0, f->xs, f->ys);
+            memcpy(f->x, f->xs, nn * sizeof(double));
+            memcpy(f->y, f->ys, nn * sizeof(double));
+            f->moving = 1;
+            inv_tau = 1.0 / tau;
+            for (size_t i = 0; i < nn; i++) {
+                if (!(f->vol[i] > 0)) {
+                    st = aeroserv__fail(&f->err, AEROSERV_ERR_BAD_MESH,
+                                        "step: moved grid folds at node %zu (%.6g, %.6g) at stage %d: dual area %.3g",
+                                        i, f->x[i], f->y[i], k + 1, f->vol[i]);
+                    goto restore;
+                }
+            }
+        }
+        aeroserv__flow_primitives(f, f->w);
+        if (k < 2) aeroserv__flow_dissipation(f, f->w, inv_tau);
+        aeroserv__flow_residual(f, f->w, inv_tau);
+        for (int c = 0; c < AEROSERV__NV; c++) {
+            double *w = f->w[c];
+            const double *w0 = f->w0[c], *R = f->res[c], *G = f->tmp[c];
+            if (motion)
+                for (size_t i = 0; i < nn; i++) w[i] = (f->vol0[i] * w0[i] - tau * R[i] + G[i]) / f->vol[i];
+            else
+                for (size_t i = 0; i < nn; i++) w[i] = w0[i] - tau * R[i] / f->vol[i];
+        }
+    }
+    {
+        long bad = aeroserv__flow_find_bad(f, f->w);
+        if (bad >= 0) {
+            st = aeroserv__flow_breakdown(f, bad, f->w);
+            goto restore;
+        }
+    }
+    f->time += dt;
+    return AEROSERV_OK;
+restore:
+    copy_state(f->w, f->w0, nn);
+    memcpy(f->x, f->x0, nn * sizeof(double));
+    memcpy(f->y, f->y0, nn * sizeof(double));
+    memcpy(f->vol, f->vol0, nn * sizeof(double));
+    if (motion) f->moving = 1;
+    return st;
+}
+
+double aeroserv_flow_get_time(const aeroserv_flow *f) { return f ? f->time : 0.0; }
+
+aeroserv_status aeroserv_flow_set_reference_points(aeroserv_flow *f, double mx, double my, double hx, double hy)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (!isfinite(mx) || !isfinite(my) || !isfinite(hx) || !isfinite(hy))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "flow: reference point not finite");
+    f->ref_x = mx;
+    f->ref_y = my;
+    f->hinge_x = hx;
+    f->hinge_y = hy;
+    return AEROSERV_OK;
+}
+
+static double node_pressure(const aeroserv_flow *f, size_t i)
+{
+    double r = f->w[0][i], mx = f->w[1][i], my = f->w[2][i];
+    return (f->gamma - 1.0) * (f->w[3][i] - 0.5 * (mx * mx + my * my) / r);
+}
+
+aeroserv_status aeroserv_flow_get_loads(const aeroserv_flow *f, aeroserv_flow_loads *L)
+{
+    if (!f || !L) return AEROSERV_ERR_INVALID_ARG;
+    const aeroserv_mesh *m = f->mesh;
+    double fx = 0, fy = 0, mz = 0, mh = 0;
+    for (size_t b = 0; b < f->nbf; b++) {
+        if (!f->flap_face[b]) continue;
+        int na = m->bf_nodes[2 * b], nb = m->bf_nodes[2 * b + 1];
+        double hx = 0.5 * (f->y[nb] - f->y[na]), hy = -0.5 * (f->x[nb] - f->x[na]);
+        double pa = node_pressure(f, (size_t)na) - f->pinf, pb = node_pressure(f, (size_t)nb) - f->pinf;
+        double fax = pa * hx, fay = pa * hy, fbx = pb * hx, fby = pb * hy;
+        fx += fax + fbx;
+        fy += fay + fby;
+        double ma = (f->x[na] - f->ref_x) * fay - (f->y[na] - f->ref_y) * fax;
+        double mb = (f->x[nb] - f->ref_x) * fby - (f->y[nb] - f->ref_y) * fbx;
+        mz += ma + mb;
+        if (f->flap_face[b] == 2) {
+            mh += (f->x[na] - f->hinge_x) * fay - (f->y[na] - f->hinge_y) * fax;
+            mh += (f->x[nb] - f->hinge_x) * fby - (f->y[nb] - f->hinge_y) * fbx;
+        }
+    }
+    double q = 0.5 * f->mach * f->mach;
+    double ca = cos(f->alpha), sa = sin(f->alpha);
+    L->cx = fx / q;
+    L->cy = fy / q;
+    L->cl = (-fx * sa + fy * ca) / q;
+    L->cd = (fx * ca + fy * sa) / q;
+    L->cm = -mz / q;
+    L->ch = -mh / q;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_get_field(const aeroserv_flow *f, aeroserv_field field, double *out, size_t n)
+{
+    if (!f || !out) return AEROSERV_ERR_INVALID_ARG;
+    if (n != f->nn)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
+                              "flow: field array of %zu entries given, %zu needed", n, f->nn);
+    const double g = f->gamma, q = 0.5 * f->mach * f->mach;
+    for (size_t i = 0; i < n; i++) {
+        double r = f->w[0][i], u = f->w[1][i] / r, v = f->w[2][i] / r;
+        double p = node_pressure(f, i);
+        double val;
+        switch (field) {
+        case AEROSERV_FIELD_DENSITY: val = r; break;
+        case AEROSERV_FIELD_VELOCITY_X: val = u; break;
+        case AEROSERV_FIELD_VELOCITY_Y: val = v; break;
+        case AEROSERV_FIELD_PRESSURE: val = p; break;
+        case AEROSERV_FIELD_MACH: val = sqrt(u * u + v * v) / sqrt(g * p / r); break;
+        case AEROSERV_FIELD_CP: val = (p - f->pinf) / q; break;
+        case AEROSERV_FIELD_ENTROPY: val = (p / f->pinf) / pow(r, g) - 1.0; break;
+        case AEROSERV_FIELD_MOMENTUM_X: val = f->w[1][i]; break;
+        case AEROSERV_FIELD_MOMENTUM_Y: val = f->w[2][i]; break;
+        case AEROSERV_FIELD_ENERGY: val = f->w[3][i]; break;
+        default:
+            return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_INVALID_ARG, "flow: unknown field %d",
+                                  (int)field);
+        }
+        out[i] = val;
+    }
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_get_grid(const aeroserv_flow *f, double *x, double *y, size_t n)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (n != f->nn)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
+                              "flow: grid array of %zu entries given, %zu needed", n, f->nn);
+    if (x) memcpy(x, f->x, n * sizeof *x);
+    if (y) memcpy(y, f->y, n * sizeof *y);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_get_wall_cp(const aeroserv_flow *f, double *x, double *y, double *cp, size_t n)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    const aeroserv_mesh *m = f->mesh;
+    if (!m->wall)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_BAD_MESH, "flow: the wall is not one closed loop");
+    if (n != m->nwall)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
+                              "flow: wall array of %zu entries given, %zu needed", n, m->nwall);
+    const double q = 0.5 * f->mach * f->mach;
+    for (size_t k = 0; k < n; k++) {
+        size_t i = (size_t)m->wall[k];
+        if (x) x[k] = f->x[i];
+        if (y) y[k] = f->y[i];
+        if (cp) cp[k] = (node_pressure(f, i) - f->pinf) / q;
+    }
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_set_state(aeroserv_flow *f, const double *rho, const double *mx, const double *my,
+                                        const double *e, size_t n)
+{
+    if (!f || !rho || !mx || !my || !e) return AEROSERV_ERR_INVALID_ARG;
+    if (n != f->nn)
+        return aeroserv__fail(&f->err, AEROSERV_ERR_SIZE_MISMATCH, "flow: state arrays of %zu entries given, %zu needed",
+                              n, f->nn);
+    const double *src[AEROSERV__NV] = {rho, mx, my, e};
+    double *const tmp[AEROSERV__NV] = {(double *)rho, (double *)mx, (double *)my, (double *)e};
+    long bad = aeroserv__flow_find_bad(f, tmp);
+    if (bad >= 0) {
+        double r = rho[bad];
+        return aeroserv__fail(&f->err, AEROSERV_ERR_NONPHYSICAL,
+                              "flow: state refused: node %ld at (%.6g, %.6g) has rho = %.6g, p = %.6g", bad,
+                              f->x[bad], f->y[bad], r,
+                              (f->gamma - 1.0) * (e[bad] - 0.5 * (mx[bad] * mx[bad] + my[bad] * my[bad]) / r));
+    }
+    for (int c = 0; c < AEROSERV__NV; c++) memcpy(f->w[c], src[c], n * sizeof(double));
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_get_state(const aeroserv_flow *f, double *rho, double *mx, double *my, double *e,
+                                        size_t n)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (n != f->nn)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
+                              "flow: state arrays of %zu entries given, %zu needed", n, f->nn);
+    double *dst[AEROSERV__NV] = {rho, mx, my, e};
+    for (int c = 0; c < AEROSERV__NV; c++)
+        if (dst[c]) memcpy(dst[c], f->w[c], n * sizeof(double));
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_flow_write_vtu(aeroserv_flow *f, const char *path)
+{
+    if (!f || !path) return AEROSERV_ERR_INVALID_ARG;
+    static const struct {
+        const char *name;
+        aeroserv_field field;
+    } list[] = {{"density", AEROSERV_FIELD_DENSITY},   {"pressure", AEROSERV_FIELD_PRESSURE},
+                {"mach", AEROSERV_FIELD_MACH},         {"cp", AEROSERV_FIELD_CP},
+                {"entropy_deviation", AEROSERV_FIELD_ENTROPY}};
+    enum { NF = sizeof list / sizeof *list };
+    double *buf = aeroserv__malloc_array((NF + 2) * f->nn, sizeof(double));
+    if (!buf) return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+    aeroserv_mesh_field fields[NF + 1];
+    for (size_t k = 0; k < NF; k++) {
+        aeroserv_flow_get_field(f, list[k].field, buf + k * f->nn, f->nn);
+        fields[k].name = list[k].name;
+        fields[k].values = buf + k * f->nn;
+        fields[k].n_components = 1;
+    }
+    double *vel = buf + NF * f->nn;
+    for (size_t i = 0; i < f->nn; i++) {
+        vel[2 * i] = f->w[1][i] / f->w[0][i];
+        vel[2 * i + 1] = f->w[2][i] / f->w[0][i];
+    }
+    fields[NF].name = "velocity";
+    fields[NF].values = vel;
+    fields[NF].n_components = 2;
+    aeroserv_status st = aeroserv__mesh_write_vtu_coords(f->mesh, &f->err, path, f->x, f->y, fields, NF + 1);
+    free(buf);
+    return st;
+}

@@ -1,0 +1,76 @@
+/* Internal layout of the flow solver. */
+#ifndef AEROSERV_FLOW_INTERNAL_H
+#define AEROSERV_FLOW_INTERNAL_H
+
+#include "aeroserv/flow.h"
+#include "aeroserv/mesh.h"
+#include "../common/common_internal.h"
+
+#define AEROSERV__NV 4 /* conservative variables: rho, rho u, rho v, rho E */
+
+/* Boundary nodes of one kind, with their summed half-face normals. */
+typedef struct aeroserv__bnodes {
+    size_t n;
+    int *node;
+    double *nx, *ny;  /* current (or stage-midpoint) normals */
+    double *sw;       /* swept area of the node's half faces in the current stage */
+} aeroserv__bnodes;
+
+struct aeroserv_flow {
+    aeroserv__err err;
+    const aeroserv_mesh *mesh;
+    size_t nn, ne, nc, nbf;
+    /* parameters */
+    double mach, alpha, gamma, k2, k4, cfl, irs_eps;
+    int irs_sweeps, wall_as_farfield;
+    double ref_x, ref_y, hinge_x, hinge_y;
+    double winf[AEROSERV__NV], pinf, ainf, uinf, vinf;
+    double time;
+    /* state (structure of arrays) */
+    double *w[AEROSERV__NV], *w0[AEROSERV__NV];
+    double *res[AEROSERV__NV], *dis[AEROSERV__NV], *lap[AEROSERV__NV], *tmp[AEROSERV__NV];
+    double *u, *v, *p, *a;           /* primitives of the latest state */
+    double *snum, *sden, *lam, *dtl; /* pressure switch, spectral radii, local time step */
+    int *nnb;                        /* neighbour count per node (residual smoothing) */
+    /* topology */
+    const int *edge;                 /* 2 per edge (mesh's) */
+    const int *cell_nodes, *cell_type;
+    int *cell_edge;                  /* 4 per cell: edge index of side v (v, v+1) */
+    const int *bf_nodes;
+    int *bf_kind;                    /* aeroserv_bc of each boundary face */
+    int *bf_slot;                    /* 2 per face: index in the kind's bnodes list */
+    /* geometry: initial, current, stage */
+    double *xi, *yi;                 /* initial grid */
+    double *x, *y;                   /* current grid (latest stage) */
+    double *x0, *y0;                 /* grid at the start of the step */
+    double *xs, *ys;                 /* scratch grid for the motion callback */
+    double *enx, *eny;               /* edge normals used by the residual */
+    double *enx_s, *eny_s;           /* static normals of the initial grid */
+    double *se;                      /* swept area per edge in the current stage (i -> j) */
+    double *vol, *vol0, *vol_s;      /* dual areas: current, step start, initial grid */
+    aeroserv__bnodes wall, far;
+    double *wall_nx_s, *wall_ny_s, *far_nx_s, *far_ny_s;
+    int moving;                      /* grid differs from the initial one */
+    /* loads */
+    int *wall_order;
+    size_t nwall_order;
+    unsigned char *flap_face;        /* per boundary face: wall face aft of the hinge */
+};
+
+/* residual.c */
+void aeroserv__flow_primitives(aeroserv_flow *f, double *const w[AEROSERV__NV]);
+void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
+/* Convective residual minus dissipation into f->res (rate form); grid terms (area form)
+ * into f->tmp when inv_tau > 0 (moving grid). */
+void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
+/* Check the state: 0 if physical, else the first bad node. */
+long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV]);
+aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *const w[AEROSERV__NV]);
+
+/* geometry.c */
+/* Normals (and swept areas and GCL volumes when `from` is not NULL) at the midpoint of the
+ * grids `from` and (x, y); without `from`, plain metrics of (x, y). */
+void aeroserv__flow_metrics(aeroserv_flow *f, const double *fx, const double *fy, const double *x,
+                            const double *y);
+
+#endif

@@ -1,0 +1,353 @@
+/* Unit tests of lib/flow: freestream preservation on moving grids (discrete GCL),
+ * consistency of the moving-grid path, symmetry, breakdown handling, bad input. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aeroserv/aeroserv.h"
+#include "aeroserv/flow.h"
+#include "mesh/mesh_internal.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static aeroserv_mesh *gen_mesh(const char *name, int ns, int nl)
+{
+    aeroserv_airfoil_params ap;
+    aeroserv_airfoil_params_init(&ap);
+    ap.name = name;
+    aeroserv_airfoil *af = NULL;
+    assert_int_equal(aeroserv_airfoil_create(&ap, &af), AEROSERV_OK);
+    aeroserv_mesh_gen_params gp;
+    aeroserv_mesh_gen_params_init(&gp);
+    gp.airfoil = af;
+    if (ns) gp.n_surface = ns;
+    if (nl) gp.n_layers = nl;
+    aeroserv_mesh *m = NULL;
+    assert_int_equal(aeroserv_mesh_create_generated(&gp, &m), AEROSERV_OK);
+    aeroserv_airfoil_destroy(af);
+    return m;
+}
+
+static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha, int wall_as_far)
+{
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.mach = mach;
+    fp.alpha_deg = alpha;
+    fp.wall_as_farfield = wall_as_far;
+    char err[512] = "";
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    aeroserv_flow *f = NULL;
+    aeroserv_status st = aeroserv_flow_create(&fp, &f);
+    if (st != AEROSERV_OK) print_error("%s\n", err);
+    assert_int_equal(st, AEROSERV_OK);
+    return f;
+}
+
+/* A smooth pitch/plunge/flap-like motion of the whole grid: rigid pitch about c/4 and
+ * plunge blended to zero at the far field, plus a flap rotation about the hinge blended
+ * by a smooth bump around the trailing edge. */
+typedef struct motion {
+    const aeroserv_mesh *m;
+    double omega, a_amp, h_amp, b_amp;
+    int calls;
+} motion;
+
+static aeroserv_status move(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
+{
+    (void)stage;
+    (void)f;
+    motion *mo = user;
+    const aeroserv_mesh *m = mo->m;
+    double al = mo->a_amp * sin(mo->omega * t), h = mo->h_amp * sin(mo->omega * t + 0.7),
+           be = mo->b_amp * sin(mo->omega * t + 1.3);
+    for (size_t i = 0; i < m->nn; i++) {
+        double x0 = m->x[i], y0 = m->y[i];
+        /* flap-like: rotation about (0.75, 0) weighted by a bump of radius 0.6 around x = 1 */
+        double r2 = ((x0 - 1.0) * (x0 - 1.0) + y0 * y0) / 0.36;
+        double wb = r2 < 1 ? (1 - r2) * (1 - r2) * (x0 > 0.75 ? 1.0 : exp(-(x0 - 0.75) * (x0 - 0.75) / 0.01)) : 0;
+        double bb = -be * wb;
+        double xf = 0.75 + (x0 - 0.75) * cos(bb) - y0 * sin(bb), yf = (x0 - 0.75) * sin(bb) + y0 * cos(bb);
+        /* rigid pitch (nose up = clockwise) and plunge (down), blended with distance */
+        double r = hypot(x0 - 0.5, y0);
+        double fb = r < 1.0 ? 1.0 : (r > 24.0 ? 0.0 : (24.0 - r) / 23.0);
+        double ca = cos(al), sa = sin(al);
+        double xr = 0.25 + (xf - 0.25) * ca + yf * sa, yr = -(xf - 0.25) * sa + yf * ca - h;
+        x[i] = xf + fb * (xr - xf);
+        y[i] = yf + fb * (yr - yf);
+    }
+    mo->calls++;
+    return AEROSERV_OK;
+}
+
+static void max_dev(const aeroserv_flow *f, size_t n, double mach, double *drho, double *du)
+{
+    double *r = malloc(n * sizeof *r), *u = malloc(n * sizeof *u), *v = malloc(n * sizeof *v);
+    aeroserv_flow_get_field(f, AEROSERV_FIELD_DENSITY, r, n);
+    aeroserv_flow_get_field(f, AEROSERV_FIELD_VELOCITY_X, u, n);
+    aeroserv_flow_get_field(f, AEROSERV_FIELD_VELOCITY_Y, v, n);
+    *drho = *du = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (fabs(r[i] - 1.0) > *drho) *drho = fabs(r[i] - 1.0);
+        if (fabs(u[i] - mach) > *du) *du = fabs(u[i] - mach);
+        if (fabs(v[i]) > *du) *du = fabs(v[i]);
+    }
+    free(r);
+    free(u);
+    free(v);
+}
+
+static void test_freestream_preserved_on_moving_grid(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 0, 0);
+    aeroserv_flow *f = make_flow(m, 0.8, 0.0, 1);
+    double dt;
+    assert_int_equal(aeroserv_flow_get_stable_dt(f, &dt), AEROSERV_OK);
+    /* 10 deg pitch, 0.1 b plunge, 10 deg flap; about 4 cycles in 2000 steps */
+    motion mo = {m, 2 * 3.14159265358979323846 / (500 * dt), 10 * DEG, 0.05, 10 * DEG, 0};
+    for (int s = 0; s < 2000; s++) assert_int_equal(aeroserv_flow_step(f, dt, move, &mo), AEROSERV_OK);
+    assert_int_equal(mo.calls, 10000);
+    double drho, du;
+    max_dev(f, m->nn, 0.8, &drho, &du);
+    print_message("2000 steps on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n", drho, du);
+    assert_true(drho < 1e-12);
+    assert_true(du < 1e-12);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+static aeroserv_status identity(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
+{
+    (void)stage;
+    (void)t;
+    (void)f;
+    const aeroserv_mesh *m = user;
+    memcpy(x, m->x, m->nn * sizeof *x);
+    memcpy(y, m->y, m->nn * sizeof *y);
+    return AEROSERV_OK;
+}
+
+/* Nothing moves when nothing should: a grid "moved" to where it is gives the same
+ * solution as the fixed-grid path, with the wall condition on. */
+static void test_zero_motion_matches_fixed_grid(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *a = make_flow(m, 0.7, 2.0, 0), *b = make_flow(m, 0.7, 2.0, 0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.max_iter = 200;
+    aeroserv_flow_solve_steady(a, &o, NULL);
+    aeroserv_flow_solve_steady(b, &o, NULL);
+    double dt;
+    aeroserv_flow_get_stable_dt(a, &dt);
+    for (int s = 0; s < 50; s++) {
+        assert_int_equal(aeroserv_flow_step(a, dt, NULL, NULL), AEROSERV_OK);
+        assert_int_equal(aeroserv_flow_step(b, dt, identity, m), AEROSERV_OK);
+    }
+    size_t n = m->nn;
+    double *ra = malloc(n * sizeof *ra), *rb = malloc(n * sizeof *rb);
+    aeroserv_flow_get_state(a, ra, NULL, NULL, NULL, n);
+    aeroserv_flow_get_state(b, rb, NULL, NULL, NULL, n);
+    double d = 0;
+    for (size_t i = 0; i < n; i++) d = fmax(d, fabs(ra[i] - rb[i]));
+    print_message("fixed grid vs zero motion: max |drho| = %.3g\n", d);
+    assert_true(d < 1e-13);
+    double *x = malloc(n * sizeof *x);
+    aeroserv_flow_get_grid(b, x, NULL, n);
+    for (size_t i = 0; i < n; i++) assert_true(x[i] == m->x[i]);
+    assert_true(fabs(aeroserv_flow_get_time(a) - 50 * dt) < 1e-12 * 50 * dt);
+    free(ra);
+    free(rb);
+    free(x);
+    aeroserv_flow_destroy(a);
+    aeroserv_flow_destroy(b);
+    aeroserv_mesh_destroy(m);
+}
+
+static void test_symmetry(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 0, 0);
+    aeroserv_flow *f = make_flow(m, 0.8, 0.0, 0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.max_iter = 1500;
+    o.orders = 3;
+    aeroserv_flow_steady_report r;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &o, &r), AEROSERV_OK);
+    aeroserv_flow_loads L;
+    assert_int_equal(aeroserv_flow_get_loads(f, &L), AEROSERV_OK);
+    print_message("NACA 0012, M = 0.8, alpha = 0, %d iterations (%.2f orders): Cl = %.3g, Cm = %.3g, Cd = %.5f\n",
+                  r.iterations, r.orders, L.cl, L.cm, L.cd);
+    assert_true(fabs(L.cl) < 1e-10);
+    assert_true(fabs(L.cm) < 1e-10);
+    assert_true(L.cd > 0);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+static void test_breakdown_keeps_last_good_state(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 32, 8);
+    aeroserv_flow *f = make_flow(m, 0.8, 3.0, 0);
+    double dt;
+    aeroserv_flow_get_stable_dt(f, &dt);
+    assert_int_equal(aeroserv_flow_step(f, dt, NULL, NULL), AEROSERV_OK);
+    size_t n = m->nn;
+    double *before = malloc(n * sizeof *before), *after = malloc(n * sizeof *after);
+    aeroserv_flow_get_state(f, before, NULL, NULL, NULL, n);
+    double t0 = aeroserv_flow_get_time(f);
+    aeroserv_status st = AEROSERV_OK;
+    for (int s = 0; s < 50 && st == AEROSERV_OK; s++) {
+        aeroserv_flow_get_state(f, before, NULL, NULL, NULL, n);
+        t0 = aeroserv_flow_get_time(f);
+        st = aeroserv_flow_step(f, 200 * dt, NULL, NULL);
+    }
+    assert_int_equal(st, AEROSERV_ERR_NONPHYSICAL);
+    const char *msg = aeroserv_flow_last_error(f);
+    print_message("%s\n", msg);
+    assert_non_null(strstr(msg, "flow breakdown at t = "));
+    assert_non_null(strstr(msg, ": node "));
+    assert_non_null(strstr(msg, "the last good state is kept"));
+    aeroserv_flow_get_state(f, after, NULL, NULL, NULL, n);
+    assert_memory_equal(before, after, n * sizeof *before);
+    assert_true(aeroserv_flow_get_time(f) == t0);
+    free(before);
+    free(after);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 32, 8);
+    aeroserv_flow_params fp;
+    char err[512];
+    aeroserv_flow *f = NULL;
+    struct {
+        const char *field;
+        double value;
+        aeroserv_status st;
+        const char *msg;
+    } cases[] = {
+        {"mach", 0.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: mach = 0: out of range (0, 5)"},
+        {"mach", -0.5, AEROSERV_ERR_OUT_OF_RANGE, "flow: mach = -0.5: out of range (0, 5)"},
+        {"mach", 5.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: mach = 5: out of range (0, 5)"},
+        {"mach", NAN, AEROSERV_ERR_OUT_OF_RANGE, "flow: mach = nan: out of range (0, 5)"},
+        {"cfl", 0.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: cfl = 0: out of range (0, 100]"},
+        {"cfl", -1.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: cfl = -1: out of range (0, 100]"},
+        {"gamma", 1.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: gamma = 1: out of range (1, 3]"},
+        {"alpha", 95.0, AEROSERV_ERR_OUT_OF_RANGE, "flow: alpha_deg = 95: out of range (-90, 90)"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+        aeroserv_flow_params_init(&fp);
+        fp.mesh = m;
+        fp.error_text = err;
+        fp.error_text_size = sizeof err;
+        if (!strcmp(cases[k].field, "mach")) fp.mach = cases[k].value;
+        if (!strcmp(cases[k].field, "cfl")) fp.cfl = cases[k].value;
+        if (!strcmp(cases[k].field, "gamma")) fp.gamma = cases[k].value;
+        if (!strcmp(cases[k].field, "alpha")) fp.alpha_deg = cases[k].value;
+        assert_int_equal(aeroserv_flow_create(&fp, &f), cases[k].st);
+        assert_null(f);
+        assert_string_equal(err, cases[k].msg);
+    }
+    aeroserv_flow_params_init(&fp);
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_ERR_INVALID_ARG);
+    assert_string_equal(err, "flow: no mesh given");
+    /* a mesh whose only marker is the far field: no wall */
+    aeroserv_mesh_read_params rp;
+    aeroserv_mesh_read_params_init(&rp);
+    char path[512];
+    snprintf(path, sizeof path, "%s/mesh_NACA0012_inv.su2", AEROSERV_SHARED_DATA);
+    rp.path = path;
+    rp.wall_markers = "farfield";
+    rp.farfield_markers = "airfoil";
+    aeroserv_mesh *m2 = NULL;
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m2), AEROSERV_OK);
+    /* both markers mapped: fine; now one unmapped */
+    aeroserv_mesh_destroy(m2);
+    rp.wall_markers = "farfield";
+    rp.farfield_markers = "farfield_none";
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m2), AEROSERV_ERR_BAD_MESH);
+    rp.farfield_markers = NULL;
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m2), AEROSERV_ERR_BAD_MESH); /* farfield both */
+    rp.wall_markers = "none_such";
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m2), AEROSERV_ERR_BAD_MESH);
+    /* unmapped marker: map only the far field, the airfoil marker is left unmapped */
+    rp.wall_markers = "farfield";
+    rp.farfield_markers = "farfield";
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m2), AEROSERV_ERR_BAD_MESH);
+    aeroserv_flow_destroy(NULL);
+    /* step with a bad dt */
+    f = make_flow(m, 0.8, 0, 0);
+    assert_int_equal(aeroserv_flow_step(f, 0.0, NULL, NULL), AEROSERV_ERR_INVALID_ARG);
+    assert_string_equal(aeroserv_flow_last_error(f), "step: dt = 0: must be > 0");
+    double buf[3];
+    assert_int_equal(aeroserv_flow_get_field(f, AEROSERV_FIELD_CP, buf, 3), AEROSERV_ERR_SIZE_MISMATCH);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+/* Mesh markers that map to no condition, or no wall at all, are refused by the flow. */
+static void test_unmapped_and_wallless_meshes(void **state)
+{
+    (void)state;
+    char path[512], err[512];
+    snprintf(path, sizeof path, "%s/mesh_NACA0012_inv.su2", AEROSERV_SHARED_DATA);
+    aeroserv_mesh_read_params rp;
+    aeroserv_mesh_read_params_init(&rp);
+    rp.path = path;
+    rp.wall_markers = "airfoil";
+    rp.farfield_markers = "airfoil_x"; /* unknown: refused by the mesh */
+    aeroserv_mesh *m = NULL;
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m), AEROSERV_ERR_BAD_MESH);
+    /* far-field marker mapped to nothing: use a name list that matches neither */
+    rp.wall_markers = "airfoil";
+    rp.farfield_markers = NULL;
+    assert_int_equal(aeroserv_mesh_create_from_file(&rp, &m), AEROSERV_OK);
+    /* strip the far field mapping by hand to emulate an unmapped marker */
+    m->markers[1].bc = AEROSERV_BC_NONE;
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    aeroserv_flow *f = NULL;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_ERR_BAD_MESH);
+    assert_string_equal(err, "flow: marker 'farfield' is mapped to no boundary condition (map it with "
+                             "wall_markers or farfield_markers)");
+    m->markers[1].bc = AEROSERV_BC_FARFIELD;
+    m->markers[0].bc = AEROSERV_BC_FARFIELD;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_ERR_BAD_MESH);
+    assert_string_equal(err, "flow: the mesh has no wall marker");
+    aeroserv_mesh_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_freestream_preserved_on_moving_grid),
+        cmocka_unit_test(test_zero_motion_matches_fixed_grid),
+        cmocka_unit_test(test_symmetry),
+        cmocka_unit_test(test_breakdown_keeps_last_good_state),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_unmapped_and_wallless_meshes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
