@@ -10,5 +10,6 @@
 #include "aeroserv/geometry.h"
 #include "aeroserv/mesh.h"
 #include "aeroserv/case.h"
+#include "aeroserv/flow.h"
 
 #endif

@@ -88,7 +88,23 @@ typedef struct aeroserv_flow_steady_opts {
     int (*progress)(void *user, int iter, double log10_residual_drop, const aeroserv_flow_loads *loads);
     void *progress_user;     /**< user pointer of the progress callback */
     int progress_every;      /**< default 50 */
+    /** Iteration scheme: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_RK5. */
+    int scheme;
+    double cfl_start;        /**< LU-SGS: first CFL number (default 10) */
+    double cfl_max;          /**< LU-SGS: largest CFL number (default 1000) */
+    double cfl_growth;       /**< LU-SGS: CFL factor per iteration (default 1.1) */
+    double omega;            /**< LU-SGS: relaxation of the implicit spectral radius, 1..4 (default 1) */
 } aeroserv_flow_steady_opts;
+
+/** @brief Steady iteration schemes. */
+enum aeroserv_steady_scheme {
+    /** Matrix-free LU-SGS implicit smoother (symmetric Gauss-Seidel sweeps over a
+     *  first-order linearisation), local time steps with a CFL ramp. */
+    AEROSERV_STEADY_LUSGS = 0,
+    /** Five-stage Runge-Kutta with local time steps (CFL of the params) and optional
+     *  implicit residual smoothing: the paper's explicit scheme. */
+    AEROSERV_STEADY_RK5 = 1
+};
 
 /** @brief What a steady solve did. */
 typedef struct aeroserv_flow_steady_report {

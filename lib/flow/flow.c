@@ -39,6 +39,11 @@ void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
     o->load_tol = 0.0;
     o->load_window = 200;
     o->progress_every = 50;
+    o->scheme = AEROSERV_STEADY_LUSGS;
+    o->cfl_start = 10.0;
+    o->cfl_max = 1000.0;
+    o->cfl_growth = 1.1;
+    o->omega = 1.0;
 }
 
 void aeroserv_flow_destroy(aeroserv_flow *f)
@@ -85,6 +90,8 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
         free(b[s]->sw);
     }
     free(f->flap_face);
+    free(f->lame);
+    aeroserv__flow_lusgs_free(f);
     free(f);
 }
 
@@ -212,6 +219,7 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     ok &= (f->enx = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->eny = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->se = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    ok &= (f->lame = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->nnb = aeroserv__calloc_array(nn, sizeof(int))) != NULL;
     ok &= (f->cell_edge = aeroserv__malloc_array(4 * f->nc, sizeof(int))) != NULL;
     ok &= (f->bf_kind = aeroserv__malloc_array(f->nbf, sizeof(int))) != NULL;
@@ -394,9 +402,41 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
     aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};
     int hist_iter = 0;
+    const int implicit = o.scheme == AEROSERV_STEADY_LUSGS;
+    if (implicit) {
+        if (!(o.cfl_start > 0 && o.cfl_max >= o.cfl_start && o.cfl_growth >= 1 && o.omega >= 1 && o.omega <= 4))
+            return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                                  "steady: LU-SGS needs 0 < cfl_start <= cfl_max, cfl_growth >= 1, 1 <= omega <= 4 "
+                                  "(got %g, %g, %g, %g)",
+                                  o.cfl_start, o.cfl_max, o.cfl_growth, o.omega);
+        aeroserv_status ast = aeroserv__flow_lusgs_alloc(f);
+        if (ast != AEROSERV_OK) return ast;
+    } else if (o.scheme != AEROSERV_STEADY_RK5) {
+        return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "steady: unknown scheme %d", o.scheme);
+    }
+    double cfl = o.cfl_start;
+    int retries = 0;
     for (int it = 1; it <= o.max_iter; it++) {
         copy_state(f->w0, f->w, f->nn);
-        for (int k = 0; k < 5; k++) {
+        if (implicit) {
+            aeroserv__flow_primitives(f, f->w);
+            aeroserv__flow_dissipation(f, f->w, 0.0);
+            aeroserv__flow_residual(f, f->w, 0.0);
+            double res = rms_density_residual(f);
+            if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
+            r.residual = res;
+            aeroserv__flow_lusgs_update(f, cfl, o.omega);
+            if (aeroserv__flow_find_bad(f, f->w) >= 0 && retries < 8) {
+                /* back off: restore and retry with a smaller CFL number */
+                copy_state(f->w, f->w0, f->nn);
+                cfl = cfl / 4 > 0.5 ? cfl / 4 : 0.5;
+                retries++;
+                it--;
+                continue;
+            }
+            cfl = cfl * o.cfl_growth < o.cfl_max ? cfl * o.cfl_growth : o.cfl_max;
+        }
+        for (int k = 0; k < 5 && !implicit; k++) {
             aeroserv__flow_primitives(f, f->w);
             if (k < 2) aeroserv__flow_dissipation(f, f->w, 0.0);
             if (k == 0)

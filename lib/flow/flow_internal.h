@@ -32,6 +32,10 @@ struct aeroserv_flow {
     double *u, *v, *p, *a;           /* primitives of the latest state */
     double *snum, *sden, *lam, *dtl; /* pressure switch, spectral radii, local time step */
     int *nnb;                        /* neighbour count per node (residual smoothing) */
+    double *lame;                    /* spectral radius per edge (last dissipation pass) */
+    /* implicit smoother (LU-SGS): node adjacency in CSR form, flux increments */
+    int *adj_start, *adj_node, *adj_edge; /* neighbours of node i: adj_start[i] .. [i+1]-1 */
+    double *dw[AEROSERV__NV], *dfx[AEROSERV__NV], *dfy[AEROSERV__NV], *fx0[AEROSERV__NV], *fy0[AEROSERV__NV];
     /* topology */
     const int *edge;                 /* 2 per edge (mesh's) */
     const int *cell_nodes, *cell_type;
@@ -66,6 +70,12 @@ void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], do
 /* Check the state: 0 if physical, else the first bad node. */
 long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV]);
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *const w[AEROSERV__NV]);
+
+/* implicit.c: one LU-SGS iteration (local time steps at `cfl`, relaxation omega); the
+ * residual and spectral radii of f->w must be current. Updates f->w. */
+aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f);
+void aeroserv__flow_lusgs_free(aeroserv_flow *f);
+void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega);
 
 /* geometry.c */
 /* Normals (and swept areas and GCL volumes when `from` is not NULL) at the midpoint of the

@@ -65,6 +65,7 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
         double lm = fabs(un) + 0.5 * (a[i] + a[j]) * sqrt(nx * nx + ny * ny);
         lam[i] += lm;
         lam[j] += lm;
+        f->lame[k] = lm;
         double nu = sn[i] > sn[j] ? sn[i] : sn[j];
         double e2 = k2 * nu, e4 = k4 - e2;
         if (e4 < 0) e4 = 0;

@@ -339,12 +339,53 @@ static void test_unmapped_and_wallless_meshes(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* Both steady schemes converge: LU-SGS 10 orders, RK5 a few orders, to the same loads. */
+static void test_steady_schemes(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *a = make_flow(m, 0.5, 1.25, 0), *b = make_flow(m, 0.5, 1.25, 0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.max_iter = 5000;
+    aeroserv_flow_steady_report ra, rb;
+    assert_int_equal(aeroserv_flow_solve_steady(a, &o, &ra), AEROSERV_OK);
+    assert_true(ra.orders >= 10.0);
+    o.scheme = AEROSERV_STEADY_RK5;
+    o.orders = 6;
+    o.max_iter = 20000;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &o, &rb), AEROSERV_OK);
+    aeroserv_flow_loads la, lb;
+    aeroserv_flow_get_loads(a, &la);
+    aeroserv_flow_get_loads(b, &lb);
+    print_message("LU-SGS: %d iterations to 10 orders, Cl %.6f; RK5: %d iterations to 6 orders, Cl %.6f\n",
+                  ra.iterations, la.cl, rb.iterations, lb.cl);
+    assert_true(fabs(la.cl - lb.cl) < 1e-4);
+    assert_true(la.cl > 0.1 && la.cl < 0.25);
+    /* converged state: the residual getter agrees with the solver */
+    double rms;
+    assert_int_equal(aeroserv_flow_get_residual(a, &rms), AEROSERV_OK);
+    assert_true(rms <= 2e-10 * ra.residual0);
+    /* an iteration limit is reported as such */
+    aeroserv_flow_reset(a);
+    o.scheme = AEROSERV_STEADY_LUSGS;
+    o.max_iter = 5;
+    o.orders = 10;
+    assert_int_equal(aeroserv_flow_solve_steady(a, &o, &ra), AEROSERV_ERR_NOT_CONVERGED);
+    assert_int_equal(ra.iterations, 5);
+    assert_non_null(strstr(aeroserv_flow_last_error(a), "after 5 iterations (10 asked)"));
+    aeroserv_flow_destroy(a);
+    aeroserv_flow_destroy(b);
+    aeroserv_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_freestream_preserved_on_moving_grid),
         cmocka_unit_test(test_zero_motion_matches_fixed_grid),
         cmocka_unit_test(test_symmetry),
+        cmocka_unit_test(test_steady_schemes),
         cmocka_unit_test(test_breakdown_keeps_last_good_state),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_unmapped_and_wallless_meshes),

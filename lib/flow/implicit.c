@@ -1,0 +1,146 @@
+/* Matrix-free LU-SGS implicit smoother for steady solves (after Jameson & Yoon, and Luo,
+ * Baum & Loehner's edge-based form): the JST residual on the right, a first-order
+ * Rusanov-type linearisation on the left,
+ *   (D + L) D^-1 (D + U) dW = -R,   D_i = V_i/dt_i + omega/2 sum_j lambda_ij,
+ *   L, U: 1/2 (dF_j . n_ij - omega lambda_ij dW_j) over neighbours j < i, j > i,
+ * with dF_j = F(w_j + dW_j) - F(w_j) evaluated exactly (no Jacobian is stored). The sweeps
+ * follow the node numbering, which the reverse Cuthill-McKee renumbering makes local. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "flow_internal.h"
+
+void aeroserv__flow_lusgs_free(aeroserv_flow *f)
+{
+    free(f->adj_start);
+    free(f->adj_node);
+    free(f->adj_edge);
+    f->adj_start = f->adj_node = f->adj_edge = NULL;
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        free(f->dw[c]);
+        free(f->dfx[c]);
+        free(f->dfy[c]);
+        free(f->fx0[c]);
+        free(f->fy0[c]);
+        f->dw[c] = f->dfx[c] = f->dfy[c] = f->fx0[c] = f->fy0[c] = NULL;
+    }
+}
+
+aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f)
+{
+    if (f->adj_start) return AEROSERV_OK;
+    const size_t nn = f->nn, ne = f->ne;
+    f->adj_start = aeroserv__calloc_array(nn + 1, sizeof(int));
+    f->adj_node = aeroserv__malloc_array(2 * ne, sizeof(int));
+    f->adj_edge = aeroserv__malloc_array(2 * ne, sizeof(int));
+    int ok = f->adj_start && f->adj_node && f->adj_edge;
+    for (int c = 0; c < AEROSERV__NV && ok; c++) {
+        ok &= (f->dw[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->dfx[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->dfy[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->fx0[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->fy0[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    }
+    if (!ok) {
+        aeroserv__flow_lusgs_free(f);
+        return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory (implicit smoother)");
+    }
+    for (size_t k = 0; k < ne; k++) {
+        f->adj_start[f->edge[2 * k] + 1]++;
+        f->adj_start[f->edge[2 * k + 1] + 1]++;
+    }
+    for (size_t i = 0; i < nn; i++) f->adj_start[i + 1] += f->adj_start[i];
+    int *fill = aeroserv__calloc_array(nn, sizeof(int));
+    if (!fill) {
+        aeroserv__flow_lusgs_free(f);
+        return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory (implicit smoother)");
+    }
+    /* edges are sorted by (i, j): each node's list comes out sorted by neighbour */
+    for (size_t k = 0; k < ne; k++) {
+        int i = f->edge[2 * k], j = f->edge[2 * k + 1];
+        int pi = f->adj_start[i] + fill[i]++, pj = f->adj_start[j] + fill[j]++;
+        f->adj_node[pi] = j;
+        f->adj_edge[pi] = (int)k;
+        f->adj_node[pj] = i;
+        f->adj_edge[pj] = (int)k;
+    }
+    free(fill);
+    return AEROSERV_OK;
+}
+
+/* Flux tensor of a state. */
+static inline void flux_xy(double g1, double r, double mx, double my, double e, double fx[4], double fy[4])
+{
+    double u = mx / r, v = my / r;
+    double p = g1 * (e - 0.5 * (mx * u + my * v));
+    fx[0] = mx;
+    fx[1] = mx * u + p;
+    fx[2] = my * u;
+    fx[3] = (e + p) * u;
+    fy[0] = my;
+    fy[1] = mx * v;
+    fy[2] = my * v + p;
+    fy[3] = (e + p) * v;
+}
+
+void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega)
+{
+    const size_t nn = f->nn;
+    const double g1 = f->gamma - 1.0;
+    const double dfac = 1.0 / cfl + 0.5 * omega;
+    double *const *w = f->w;
+    for (size_t i = 0; i < nn; i++) {
+        double fx[4], fy[4];
+        flux_xy(g1, w[0][i], w[1][i], w[2][i], w[3][i], fx, fy);
+        for (int c = 0; c < 4; c++) {
+            f->fx0[c][i] = fx[c];
+            f->fy0[c][i] = fy[c];
+        }
+    }
+    /* forward sweep */
+    for (size_t i = 0; i < nn; i++) {
+        double rhs[4] = {-f->res[0][i], -f->res[1][i], -f->res[2][i], -f->res[3][i]};
+        for (int q = f->adj_start[i]; q < f->adj_start[i + 1]; q++) {
+            int j = f->adj_node[q];
+            if ((size_t)j >= i) break; /* sorted: the rest are upper neighbours */
+            int k = f->adj_edge[q];
+            double s = f->edge[2 * k] == (int)i ? 1.0 : -1.0; /* n_ij = s n_k */
+            double nx = s * f->enx[k], ny = s * f->eny[k], ol = omega * f->lame[k];
+            for (int c = 0; c < 4; c++)
+                rhs[c] -= 0.5 * (f->dfx[c][j] * nx + f->dfy[c][j] * ny - ol * f->dw[c][j]);
+        }
+        double inv = 1.0 / (dfac * f->lam[i]);
+        double fx[4], fy[4];
+        for (int c = 0; c < 4; c++) f->dw[c][i] = rhs[c] * inv;
+        flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx,
+                fy);
+        for (int c = 0; c < 4; c++) {
+            f->dfx[c][i] = fx[c] - f->fx0[c][i];
+            f->dfy[c][i] = fy[c] - f->fy0[c][i];
+        }
+    }
+    /* backward sweep */
+    for (size_t ii = nn; ii-- > 0;) {
+        size_t i = ii;
+        double acc[4] = {0, 0, 0, 0};
+        for (int q = f->adj_start[i + 1] - 1; q >= f->adj_start[i]; q--) {
+            int j = f->adj_node[q];
+            if ((size_t)j <= i) break;
+            int k = f->adj_edge[q];
+            double s = f->edge[2 * k] == (int)i ? 1.0 : -1.0;
+            double nx = s * f->enx[k], ny = s * f->eny[k], ol = omega * f->lame[k];
+            for (int c = 0; c < 4; c++) acc[c] += 0.5 * (f->dfx[c][j] * nx + f->dfy[c][j] * ny - ol * f->dw[c][j]);
+        }
+        double inv = 1.0 / (dfac * f->lam[i]);
+        double fx[4], fy[4];
+        for (int c = 0; c < 4; c++) f->dw[c][i] -= acc[c] * inv;
+        flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx,
+                fy);
+        for (int c = 0; c < 4; c++) {
+            f->dfx[c][i] = fx[c] - f->fx0[c][i];
+            f->dfy[c][i] = fy[c] - f->fy0[c][i];
+        }
+    }
+    for (int c = 0; c < 4; c++)
+        for (size_t i = 0; i < nn; i++) w[c][i] += f->dw[c][i];
+}
