@@ -185,6 +185,52 @@ AEROSERV_API aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *flow, do
 AEROSERV_API aeroserv_status aeroserv_flow_step(aeroserv_flow *flow, double dt, aeroserv_flow_motion_fn motion,
                                                 void *user);
 
+/** @brief Options of aeroserv_flow_step_dual(). Initialise with aeroserv_flow_dual_opts_init(). */
+typedef struct aeroserv_flow_dual_opts {
+    size_t struct_size;      /**< set by dual_opts_init */
+    int max_inner;           /**< pseudo-time iterations per physical step, at most (default 100) */
+    double orders;           /**< stop the inner iterations when the unsteady density residual fell
+                                  this many orders below its value at the first one (default 3) */
+    int scheme;              /**< inner scheme: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_RK5 */
+    double cfl;              /**< pseudo-time CFL number (LU-SGS default 1000; RK5 uses the params' cfl) */
+    double omega;            /**< LU-SGS relaxation (default 1) */
+} aeroserv_flow_dual_opts;
+
+/** @brief What one dual-time step did. */
+typedef struct aeroserv_flow_dual_report {
+    int inner;               /**< pseudo-time iterations done */
+    double orders;           /**< residual drop reached, orders of magnitude */
+    int converged;           /**< 1 if the drop asked for was reached */
+    int order;               /**< time order of the step: 1 (first step, BDF1) or 2 (BDF2) */
+} aeroserv_flow_dual_report;
+
+/** @brief Defaults. @since 0.1 */
+AEROSERV_API void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o);
+
+/**
+ * @brief One implicit physical time step by dual time stepping: second-order backward
+ *        differences (BDF2; the first step after create, reset or set_state is BDF1),
+ *        solved by pseudo-time iterations of the inner scheme.
+ *
+ * If @p motion is not NULL it is called once, with stage 0 and t = t_n + dt, for the grid
+ * at the new time level. The grid fluxes are the BDF2 combination of the areas swept over
+ * this and the previous step, so uniform flow stays uniform on any moving grid.
+ * @param[in,out] flow the flow.
+ * @param[in] dt   physical time step, > 0; it may differ from the previous one only at the
+ *                 cost of first order for that step (the step is then BDF1).
+ * @param[in] motion, user  grid motion (may be NULL for a fixed grid).
+ * @param[in] opts inner-iteration options (NULL = defaults).
+ * @param[out] report what the step did (may be NULL).
+ * @return AEROSERV_OK (also when the inner iterations stopped at max_inner without the
+ *         asked drop: see report->converged); AEROSERV_ERR_INVALID_ARG;
+ *         AEROSERV_ERR_NONPHYSICAL or AEROSERV_ERR_BAD_MESH (state and grid of the step's
+ *         start restored); a failure of @p motion.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *flow, double dt, aeroserv_flow_motion_fn motion,
+                                                     void *user, const aeroserv_flow_dual_opts *opts,
+                                                     aeroserv_flow_dual_report *report);
+
 /** @brief Simulated flow time. @since 0.1 */
 AEROSERV_API double aeroserv_flow_get_time(const aeroserv_flow *flow);
 

@@ -91,6 +91,14 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     }
     free(f->flap_face);
     free(f->lame);
+    for (int c = 0; c < AEROSERV__NV; c++) free(f->wm1[c]);
+    free(f->volm1);
+    free(f->se_prev);
+    free(f->se_now);
+    free(f->sw_prev_wall);
+    free(f->sw_now_wall);
+    free(f->sw_prev_far);
+    free(f->sw_now_far);
     aeroserv__flow_lusgs_free(f);
     free(f);
 }
@@ -220,6 +228,10 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     ok &= (f->eny = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->se = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->lame = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    for (int c = 0; c < AEROSERV__NV; c++) ok &= (f->wm1[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    ok &= (f->volm1 = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    ok &= (f->se_prev = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
+    ok &= (f->se_now = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->nnb = aeroserv__calloc_array(nn, sizeof(int))) != NULL;
     ok &= (f->cell_edge = aeroserv__malloc_array(4 * f->nc, sizeof(int))) != NULL;
     ok &= (f->bf_kind = aeroserv__malloc_array(f->nbf, sizeof(int))) != NULL;
@@ -291,7 +303,13 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
         }
         free(slot_w);
         free(slot_f);
+        f->sw_prev_wall = aeroserv__calloc_array(f->wall.n, sizeof(double));
+        f->sw_now_wall = aeroserv__calloc_array(f->wall.n, sizeof(double));
+        f->sw_prev_far = aeroserv__calloc_array(f->far.n, sizeof(double));
+        f->sw_now_far = aeroserv__calloc_array(f->far.n, sizeof(double));
+        if (!f->sw_prev_wall || !f->sw_now_wall || !f->sw_prev_far || !f->sw_now_far) ok = 0;
         if (!ok) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
+        if (aeroserv__flow_lusgs_alloc(f) != AEROSERV_OK) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
     }
     free(keys);
     keys = NULL;
@@ -314,6 +332,7 @@ aeroserv_status aeroserv_flow_reset(aeroserv_flow *f)
     static_metrics(f);
     set_freestream(f);
     f->time = 0;
+    f->dt_prev = 0;
     aeroserv__err_clear(&f->err);
     return AEROSERV_OK;
 }
@@ -425,7 +444,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
             double res = rms_density_residual(f);
             if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
             r.residual = res;
-            aeroserv__flow_lusgs_update(f, cfl, o.omega);
+            aeroserv__flow_lusgs_update(f, cfl, o.omega, 0.0);
             if (aeroserv__flow_find_bad(f, f->w) >= 0 && retries < 8) {
                 /* back off: restore and retry with a smaller CFL number */
                 copy_state(f->w, f->w0, f->nn);
@@ -555,6 +574,7 @@ aeroserv_status aeroserv_flow_step(aeroserv_flow *f, double dt, aeroserv_flow_mo
         }
     }
     f->time += dt;
+    f->dt_prev = 0; /* an explicit step breaks the BDF2 history */
     return AEROSERV_OK;
 restore:
     copy_state(f->w, f->w0, nn);
@@ -696,6 +716,7 @@ aeroserv_status aeroserv_flow_set_state(aeroserv_flow *f, const double *rho, con
                               (f->gamma - 1.0) * (e[bad] - 0.5 * (mx[bad] * mx[bad] + my[bad] * my[bad]) / r));
     }
     for (int c = 0; c < AEROSERV__NV; c++) memcpy(f->w[c], src[c], n * sizeof(double));
+    f->dt_prev = 0; /* the next dual-time step starts again with BDF1 */
     return AEROSERV_OK;
 }
 

@@ -55,6 +55,12 @@ struct aeroserv_flow {
     aeroserv__bnodes wall, far;
     double *wall_nx_s, *wall_ny_s, *far_nx_s, *far_ny_s;
     int moving;                      /* grid differs from the initial one */
+    /* dual time stepping: previous time level and the areas swept over the previous step */
+    double *wm1[AEROSERV__NV];       /* w^{n-1} */
+    double *volm1;                   /* V^{n-1} */
+    double *se_prev, *se_now;        /* per edge: S(n-1 -> n), S(n -> n+1) */
+    double *sw_prev_wall, *sw_prev_far, *sw_now_wall, *sw_now_far;
+    double dt_prev;                  /* previous dual-time step (0: none, next step is BDF1) */
     /* loads */
     int *wall_order;
     size_t nwall_order;
@@ -75,7 +81,7 @@ aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *co
  * residual and spectral radii of f->w must be current. Updates f->w. */
 aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f);
 void aeroserv__flow_lusgs_free(aeroserv_flow *f);
-void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega);
+void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, double diag_extra_over_dt);
 
 /* geometry.c */
 /* Normals (and swept areas and GCL volumes when `from` is not NULL) at the midpoint of the

@@ -1,7 +1,8 @@
 /* Matrix-free LU-SGS implicit smoother for steady solves (after Jameson & Yoon, and Luo,
  * Baum & Loehner's edge-based form): the JST residual on the right, a first-order
  * Rusanov-type linearisation on the left,
- *   (D + L) D^-1 (D + U) dW = -R,   D_i = V_i/dt_i + omega/2 sum_j lambda_ij,
+ *   (D + L) D^-1 (D + U) dW = -R,   D_i = V_i/dt_i + omega/2 sum_j lambda_ij (+ c V_i/dt for
+ *   the physical time derivative of dual time stepping),
  *   L, U: 1/2 (dF_j . n_ij - omega lambda_ij dW_j) over neighbours j < i, j > i,
  * with dF_j = F(w_j + dW_j) - F(w_j) evaluated exactly (no Jacobian is stored). The sweeps
  * follow the node numbering, which the reverse Cuthill-McKee renumbering makes local. */
@@ -83,7 +84,7 @@ static inline void flux_xy(double g1, double r, double mx, double my, double e, 
     fy[3] = (e + p) * v;
 }
 
-void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega)
+void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, double extra)
 {
     const size_t nn = f->nn;
     const double g1 = f->gamma - 1.0;
@@ -109,7 +110,7 @@ void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega)
             for (int c = 0; c < 4; c++)
                 rhs[c] -= 0.5 * (f->dfx[c][j] * nx + f->dfy[c][j] * ny - ol * f->dw[c][j]);
         }
-        double inv = 1.0 / (dfac * f->lam[i]);
+        double inv = 1.0 / (dfac * f->lam[i] + extra * f->vol[i]);
         double fx[4], fy[4];
         for (int c = 0; c < 4; c++) f->dw[c][i] = rhs[c] * inv;
         flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx,
@@ -131,7 +132,7 @@ void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega)
             double nx = s * f->enx[k], ny = s * f->eny[k], ol = omega * f->lame[k];
             for (int c = 0; c < 4; c++) acc[c] += 0.5 * (f->dfx[c][j] * nx + f->dfy[c][j] * ny - ol * f->dw[c][j]);
         }
-        double inv = 1.0 / (dfac * f->lam[i]);
+        double inv = 1.0 / (dfac * f->lam[i] + extra * f->vol[i]);
         double fx[4], fy[4];
         for (int c = 0; c < 4; c++) f->dw[c][i] -= acc[c] * inv;
         flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx,

@@ -379,6 +379,88 @@ static void test_steady_schemes(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* Dual time stepping keeps uniform flow uniform on a moving grid (BDF2 discrete GCL). */
+static void test_dual_freestream_moving(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *f = make_flow(m, 0.8, 0.0, 1);
+    double dt;
+    aeroserv_flow_get_stable_dt(f, &dt);
+    dt *= 50;
+    motion mo = {m, 2 * 3.14159265358979323846 / (40 * dt), 10 * DEG, 0.05, 10 * DEG, 0};
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    o.max_inner = 5;
+    aeroserv_flow_dual_report r;
+    for (int s = 0; s < 200; s++) {
+        assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &o, &r), AEROSERV_OK);
+        assert_int_equal(r.order, s == 0 ? 1 : 2);
+    }
+    double drho, du;
+    max_dev(f, m->nn, 0.8, &drho, &du);
+    print_message("dual time, 200 BDF2 steps on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n",
+                  drho, du);
+    assert_true(drho < 1e-12);
+    assert_true(du < 1e-12);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+/* Dual time with 80 steps per cycle follows the explicit scheme (thousands of steps) on a
+ * pitching airfoil; halving the dual step brings it closer (second order). */
+static double pitch_cl(const aeroserv_mesh *m, int dual, int steps, double *dt_used)
+{
+    aeroserv_flow *f = make_flow(m, 0.5, 0.0, 0);
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 8;
+    aeroserv_flow_solve_steady(f, &so, NULL);
+    const double k = 0.2, omega = 2 * k * 0.5, period = 2 * 3.14159265358979323846 / omega;
+    motion mo = {m, omega, 2 * DEG, 0.0, 0.0, 0};
+    double dt = period / steps;
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    o.orders = 7;
+    o.max_inner = 400;
+    for (int s = 0; s < steps / 4; s++) { /* a quarter cycle: alpha at its maximum */
+        if (dual)
+            assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &o, NULL), AEROSERV_OK);
+        else
+            assert_int_equal(aeroserv_flow_step(f, dt, move, &mo), AEROSERV_OK);
+    }
+    aeroserv_flow_loads L;
+    aeroserv_flow_get_loads(f, &L);
+    *dt_used = dt;
+    aeroserv_flow_destroy(f);
+    return L.cl;
+}
+
+static void test_dual_matches_explicit(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *f = make_flow(m, 0.5, 0.0, 0);
+    double dtx;
+    aeroserv_flow_get_stable_dt(f, &dtx);
+    aeroserv_flow_destroy(f);
+    const double period = 2 * 3.14159265358979323846 / 0.2;
+    int nx = 4 * (int)ceil(period / dtx / 4);
+    double d1, d2, d3, d4;
+    double cx = pitch_cl(m, 0, nx, &d1);
+    double c20 = pitch_cl(m, 1, 20, &d2), c40 = pitch_cl(m, 1, 40, &d3), c80 = pitch_cl(m, 1, 80, &d4);
+    print_message("Cl at a quarter pitch cycle: explicit (%d steps/cycle) %.7f; dual 20, 40, 80 steps/cycle: "
+                  "%.7f %.7f %.7f\n", nx, cx, c20, c40, c80);
+    /* time-step convergence of the dual scheme against the explicit reference: second order
+     * would give a ratio of 4 per halving; 20 steps per cycle (5 to the quarter) are not yet
+     * asymptotic, so ask for better than order 1.3 there and agreement to 1e-4 at 80 */
+    double e20 = fabs(c20 - cx), e40 = fabs(c40 - cx), e80 = fabs(c80 - cx);
+    print_message("dual-time error vs explicit: %.3g, %.3g, %.3g (ratio 20/40: %.2f)\n", e20, e40, e80, e20 / e40);
+    assert_true(e20 / e40 > 2.5);
+    assert_true(e80 < 1e-4 * fabs(cx));
+    aeroserv_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -386,6 +468,8 @@ int main(void)
         cmocka_unit_test(test_zero_motion_matches_fixed_grid),
         cmocka_unit_test(test_symmetry),
         cmocka_unit_test(test_steady_schemes),
+        cmocka_unit_test(test_dual_freestream_moving),
+        cmocka_unit_test(test_dual_matches_explicit),
         cmocka_unit_test(test_breakdown_keeps_last_good_state),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_unmapped_and_wallless_meshes),

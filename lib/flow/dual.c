@@ -1,0 +1,221 @@
+/* Dual time stepping: BDF2 in physical time (BDF1 on the first step), pseudo-time
+ * iterations by LU-SGS or RK5. On a moving grid the grid fluxes are the BDF2 combination
+ * (3 S(n->n+1) - S(n-1->n)) / (2 dt) of the swept areas, whose sums are exactly the
+ * BDF2 derivative of the dual areas V^{n+1} = V^n + sum S(n->n+1): the discrete geometric
+ * conservation law holds for the implicit scheme too. */
+#include <math.h>
+#include <string.h>
+
+#include "flow_internal.h"
+
+static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
+
+void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->max_inner = 100;
+    o->orders = 3.0;
+    o->scheme = AEROSERV_STEADY_LUSGS;
+    o->cfl = 1000.0;
+    o->omega = 1.0;
+}
+
+/* R* = (a V w - b Vn wn + c Vm1 wm1)/dt + R - G/dt into f->res (moving: G in f->tmp). */
+static void unsteady_residual(aeroserv_flow *f, double dt, double a, double b, double c, int moving)
+{
+    const size_t nn = f->nn;
+    const double idt = 1.0 / dt;
+    for (int q = 0; q < AEROSERV__NV; q++) {
+        double *R = f->res[q];
+        const double *w = f->w[q], *wn = f->w0[q], *wm = f->wm1[q], *G = f->tmp[q];
+        for (size_t i = 0; i < nn; i++) {
+            double tder = a * f->vol[i] * w[i] - b * f->vol0[i] * wn[i];
+            if (c != 0) tder += c * f->volm1[i] * wm[i];
+            R[i] += tder * idt;
+            if (moving) R[i] -= G[i] * idt;
+        }
+    }
+}
+
+static double rms_rho(const aeroserv_flow *f)
+{
+    double s = 0;
+    for (size_t i = 0; i < f->nn; i++) {
+        double r = f->res[0][i] / f->vol[i];
+        s += r * r;
+    }
+    return sqrt(s / (double)f->nn);
+}
+
+static void copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n)
+{
+    for (int c = 0; c < AEROSERV__NV; c++) memcpy(dst[c], src[c], n * sizeof(double));
+}
+
+aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_flow_motion_fn motion, void *user,
+                                        const aeroserv_flow_dual_opts *opts, aeroserv_flow_dual_report *rep)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (!(isfinite(dt) && dt > 0))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "dual step: dt = %g: must be > 0", dt);
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    if (opts) {
+        size_t n = opts->struct_size < sizeof o ? opts->struct_size : sizeof o;
+        memcpy(&o, opts, n);
+        o.struct_size = sizeof o;
+    }
+    if (o.max_inner < 1 || !(o.orders > 0) || !(o.cfl > 0) || !(o.omega >= 1 && o.omega <= 4) ||
+        (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                              "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d)",
+                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme);
+    aeroserv_status st = aeroserv__flow_lusgs_alloc(f);
+    if (st != AEROSERV_OK) return st;
+    const size_t nn = f->nn;
+    /* BDF2 only with an equal previous step */
+    const int bdf2 = f->dt_prev > 0 && fabs(f->dt_prev - dt) <= 1e-12 * dt;
+    const double ca = bdf2 ? 1.5 : 1.0, cb = bdf2 ? 2.0 : 1.0, cc = bdf2 ? 0.5 : 0.0;
+    if (!motion && f->moving) {
+        /* a grid that moved before and stays now: static metrics of where it is */
+        aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+        f->moving = 0;
+    }
+    copy_state(f->w0, f->w, nn);
+    memcpy(f->x0, f->x, nn * sizeof(double));
+    memcpy(f->y0, f->y, nn * sizeof(double));
+    memcpy(f->vol0, f->vol, nn * sizeof(double));
+    const int moving = motion != NULL;
+    if (moving) {
+        memcpy(f->xs, f->x, nn * sizeof(double));
+        memcpy(f->ys, f->y, nn * sizeof(double));
+        st = motion(user, 0, f->time + dt, f, f->xs, f->ys);
+        if (st != AEROSERV_OK) {
+            if (f->err.text[0] == '\0' || f->err.status != st)
+                aeroserv__fail(&f->err, st, "dual step: the motion callback failed: %s", aeroserv_strerror(st));
+            return st;
+        }
+        aeroserv__flow_metrics(f, f->x0, f->y0, f->xs, f->ys); /* se, sw = S(n->n+1); vol = V^{n+1} */
+        memcpy(f->x, f->xs, nn * sizeof(double));
+        memcpy(f->y, f->ys, nn * sizeof(double));
+        f->moving = 1;
+        for (size_t i = 0; i < nn; i++) {
+            if (!(f->vol[i] > 0)) {
+                st = aeroserv__fail(&f->err, AEROSERV_ERR_BAD_MESH,
+                                    "dual step: moved grid folds at node %zu (%.6g, %.6g): dual area %.3g", i, f->x[i],
+                                    f->y[i], f->vol[i]);
+                goto restore;
+            }
+        }
+        /* keep S(n->n+1) for the next step, combine with S(n-1->n) for BDF2 */
+        memcpy(f->se_now, f->se, f->ne * sizeof(double));
+        memcpy(f->sw_now_wall, f->wall.sw, f->wall.n * sizeof(double));
+        memcpy(f->sw_now_far, f->far.sw, f->far.n * sizeof(double));
+        /* the spatial residual of BDF2 lives at t_{n+1}: normals of the new grid (any
+         * closed set of normals keeps uniform flow exact); dual areas stay the GCL ones */
+        memcpy(f->xs, f->vol, nn * sizeof(double));
+        aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+        memcpy(f->vol, f->xs, nn * sizeof(double));
+        memcpy(f->wall.sw, f->sw_now_wall, f->wall.n * sizeof(double));
+        memcpy(f->far.sw, f->sw_now_far, f->far.n * sizeof(double));
+        if (bdf2) {
+            for (size_t k = 0; k < f->ne; k++) f->se[k] = 1.5 * f->se_now[k] - 0.5 * f->se_prev[k];
+            for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = 1.5 * f->sw_now_wall[k] - 0.5 * f->sw_prev_wall[k];
+            for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = 1.5 * f->sw_now_far[k] - 0.5 * f->sw_prev_far[k];
+        }
+    } else {
+        memset(f->se_now, 0, f->ne * sizeof(double));
+        memset(f->sw_now_wall, 0, f->wall.n * sizeof(double));
+        memset(f->sw_now_far, 0, f->far.n * sizeof(double));
+    }
+    /* If the previous step moved the grid but this one does not, the BDF2 grid term of the
+     * previous interval is still owed: treat it as moving with zero new swept areas. */
+    int grid_terms = moving;
+    if (!moving && bdf2) {
+        double any = 0;
+        for (size_t k = 0; k < f->ne; k++) any += fabs(f->se_prev[k]);
+        if (any > 0) {
+            grid_terms = 1;
+            for (size_t k = 0; k < f->ne; k++) f->se[k] = -0.5 * f->se_prev[k];
+            for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = -0.5 * f->sw_prev_wall[k];
+            for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = -0.5 * f->sw_prev_far[k];
+        }
+    }
+    const double inv_tau = grid_terms ? 1.0 / dt : 0.0;
+    aeroserv_flow_dual_report r = {0, 0, 0, bdf2 ? 2 : 1};
+    double res0 = 0;
+    for (int it = 1; it <= o.max_inner; it++) {
+        if (o.scheme == AEROSERV_STEADY_LUSGS) {
+            aeroserv__flow_primitives(f, f->w);
+            aeroserv__flow_dissipation(f, f->w, inv_tau);
+            aeroserv__flow_residual(f, f->w, inv_tau);
+            unsteady_residual(f, dt, ca, cb, cc, grid_terms);
+            double res = rms_rho(f);
+            if (it == 1) res0 = res > 0 ? res : 1e-300;
+            r.inner = it;
+            r.orders = res > 0 ? log10(res0 / res) : 20.0;
+            if (it > 1 && r.orders >= o.orders) {
+                r.converged = 1;
+                r.inner = it - 1;
+                break;
+            }
+            aeroserv__flow_lusgs_update(f, o.cfl, o.omega, ca / dt);
+        } else {
+            /* RK5 in pseudo time, the physical time term treated point-implicitly */
+            copy_state(f->dw, f->w, nn); /* dw (unused by RK): w at the start of the inner step */
+            for (int k = 0; k < 5; k++) {
+                aeroserv__flow_primitives(f, f->w);
+                if (k < 2) aeroserv__flow_dissipation(f, f->w, inv_tau);
+                if (k == 0)
+                    for (size_t i = 0; i < nn; i++) f->dtl[i] = f->cfl * f->vol[i] / f->lam[i];
+                aeroserv__flow_residual(f, f->w, inv_tau);
+                unsteady_residual(f, dt, ca, cb, cc, grid_terms);
+                if (k == 0) {
+                    double res = rms_rho(f);
+                    if (it == 1) res0 = res > 0 ? res : 1e-300;
+                    r.inner = it;
+                    r.orders = res > 0 ? log10(res0 / res) : 20.0;
+                }
+                if (k == 0 && it > 1 && r.orders >= o.orders) break;
+                for (int q = 0; q < AEROSERV__NV; q++) {
+                    double *w = f->w[q];
+                    const double *ws = f->dw[q], *R = f->res[q];
+                    for (size_t i = 0; i < nn; i++) {
+                        double at = RK_ALPHA[k] * f->dtl[i];
+                        w[i] = ws[i] - at * R[i] / (f->vol[i] * (1.0 + at * ca / dt));
+                    }
+                }
+            }
+            if (it > 1 && r.orders >= o.orders) {
+                r.converged = 1;
+                r.inner = it - 1;
+                copy_state(f->w, f->dw, nn);
+                break;
+            }
+        }
+        long bad = aeroserv__flow_find_bad(f, f->w);
+        if (bad >= 0) {
+            st = aeroserv__flow_breakdown(f, bad, f->w);
+            goto restore;
+        }
+    }
+    /* shift the time levels */
+    copy_state(f->wm1, f->w0, nn);
+    memcpy(f->volm1, f->vol0, nn * sizeof(double));
+    memcpy(f->se_prev, f->se_now, f->ne * sizeof(double));
+    memcpy(f->sw_prev_wall, f->sw_now_wall, f->wall.n * sizeof(double));
+    memcpy(f->sw_prev_far, f->sw_now_far, f->far.n * sizeof(double));
+    f->dt_prev = dt;
+    f->time += dt;
+    if (rep) *rep = r;
+    return AEROSERV_OK;
+restore:
+    copy_state(f->w, f->w0, nn);
+    memcpy(f->x, f->x0, nn * sizeof(double));
+    memcpy(f->y, f->y0, nn * sizeof(double));
+    memcpy(f->vol, f->vol0, nn * sizeof(double));
+    if (rep) *rep = r;
+    return st;
+}
