@@ -169,6 +169,8 @@ if(AEROSERV_DOXYGEN)
     COMMENT "API reference in ${AEROSERV_DOCS_OUT}/html" VERBATIM)
 endif()
 
+add_subdirectory(bench)
+
 if(AEROSERV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

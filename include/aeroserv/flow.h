@@ -268,6 +268,21 @@ AEROSERV_API aeroserv_status aeroserv_flow_get_wall_cp(const aeroserv_flow *flow
                                                        double *cp, size_t n);
 
 /**
+ * @brief Shock positions on the upper and lower surfaces: where, going aft from the
+ *        leading edge, the wall pressure coefficient rises through the critical value
+ *        Cp* = 2/(gamma M^2) [((2 + (gamma-1) M^2)/(gamma+1))^(gamma/(gamma-1)) - 1]
+ *        (the last such crossing of each surface, linearly interpolated).
+ * @param[in]  flow    the flow.
+ * @param[out] x_upper x of the upper-surface shock in the current grid, NAN if none.
+ * @param[out] x_lower likewise on the lower surface.
+ * @param[out] cp_star the critical pressure coefficient (may be NULL).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG; AEROSERV_ERR_BAD_MESH (wall not one loop).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_shocks(const aeroserv_flow *flow, double *x_upper, double *x_lower,
+                                                      double *cp_star);
+
+/**
  * @brief Set the conservative state (rho, rho u, rho v, rho E per node, SoA, n each).
  * @return also AEROSERV_ERR_NONPHYSICAL for a non-positive density or pressure (node named).
  * @since 0.1

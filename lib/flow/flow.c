@@ -764,3 +764,34 @@ aeroserv_status aeroserv_flow_write_vtu(aeroserv_flow *f, const char *path)
     free(buf);
     return st;
 }
+
+aeroserv_status aeroserv_flow_get_shocks(const aeroserv_flow *f, double *xu, double *xl, double *cps)
+{
+    if (!f || !xu || !xl) return AEROSERV_ERR_INVALID_ARG;
+    const aeroserv_mesh *m = f->mesh;
+    if (!m->wall || m->nwall < 4)
+        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_BAD_MESH, "flow: the wall is not one closed loop");
+    const double g = f->gamma, M2 = f->mach * f->mach, q = 0.5 * M2;
+    const double cpstar = 2.0 / (g * M2) * (pow((2.0 + (g - 1.0) * M2) / (g + 1.0), g / (g - 1.0)) - 1.0);
+    if (cps) *cps = cpstar;
+    size_t n = m->nwall, le = 0;
+    for (size_t k = 1; k < n; k++)
+        if (f->x[m->wall[k]] < f->x[m->wall[le]]) le = k;
+    /* upper: wall order le, le-1, ..., 0 (LE to TE); lower: le, le+1, ..., n (TE) */
+    for (int s = 0; s < 2; s++) {
+        double found = NAN;
+        size_t len = s == 0 ? le + 1 : n - le + 1;
+        for (size_t t = 0; t + 1 < len; t++) {
+            size_t ka = s == 0 ? le - t : (le + t) % n, kb = s == 0 ? le - t - 1 : (le + t + 1) % n;
+            size_t ia = (size_t)m->wall[ka], ib = (size_t)m->wall[kb];
+            double ca = (node_pressure(f, ia) - f->pinf) / q, cb = (node_pressure(f, ib) - f->pinf) / q;
+            if (ca < cpstar && cb >= cpstar) {
+                double w = (cpstar - ca) / (cb - ca);
+                found = f->x[ia] + w * (f->x[ib] - f->x[ia]);
+            }
+        }
+        if (s == 0) *xu = found;
+        else *xl = found;
+    }
+    return AEROSERV_OK;
+}

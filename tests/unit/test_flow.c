@@ -461,6 +461,37 @@ static void test_dual_matches_explicit(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* Transonic NACA 0012 (M 0.8, alpha 1.25 deg): a strong upper and a weak lower shock;
+ * subsonic flow has none. */
+static void test_shock_positions(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 0, 0);
+    aeroserv_flow *f = make_flow(m, 0.8, 1.25, 0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.orders = 6;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &o, NULL), AEROSERV_OK);
+    double xu, xl, cps;
+    assert_int_equal(aeroserv_flow_get_shocks(f, &xu, &xl, &cps), AEROSERV_OK);
+    aeroserv_flow_loads L;
+    aeroserv_flow_get_loads(f, &L);
+    print_message("M 0.8, alpha 1.25: shocks at x = %.4f (upper), %.4f (lower), Cp* = %.4f; Cl %.4f Cd %.4f Cm %.4f\n",
+                  xu, xl, cps, L.cl, L.cd, L.cm);
+    assert_true(fabs(cps - (-0.4350)) < 1e-3);
+    assert_true(xu > 0.5 && xu < 0.75);
+    assert_true(xl > 0.2 && xl < 0.5);
+    assert_true(xu > xl);
+    aeroserv_flow_destroy(f);
+    f = make_flow(m, 0.5, 1.25, 0);
+    o.orders = 3;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &o, NULL), AEROSERV_OK);
+    assert_int_equal(aeroserv_flow_get_shocks(f, &xu, &xl, NULL), AEROSERV_OK);
+    assert_true(isnan(xu) && isnan(xl));
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -468,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_zero_motion_matches_fixed_grid),
         cmocka_unit_test(test_symmetry),
         cmocka_unit_test(test_steady_schemes),
+        cmocka_unit_test(test_shock_positions),
         cmocka_unit_test(test_dual_freestream_moving),
         cmocka_unit_test(test_dual_matches_explicit),
         cmocka_unit_test(test_breakdown_keeps_last_good_state),

@@ -1,0 +1,56 @@
+/* bench/steady: steady NACA 0012 (M 0.8, alpha 1.25 deg) to 10 orders with the LU-SGS
+ * solver, then 200 iterations of the explicit RK5 scheme to measure the cost per edge and
+ * Runge-Kutta stage.
+ *   steady [mesh.su2 | NACA0012:ns:nl] */
+#include "bench_common.h"
+
+int main(int argc, char **argv)
+{
+    const char *spec = argc > 1 ? argv[1] : "NACA0012:128:32";
+    double t0 = bench_now();
+    aeroserv_mesh *m = bench_mesh(spec);
+    double t_mesh = bench_now() - t0;
+    aeroserv_mesh_counts n;
+    aeroserv_mesh_get_counts(m, &n);
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.mach = 0.8;
+    fp.alpha_deg = 1.25;
+    aeroserv_flow *f = NULL;
+    if (aeroserv_flow_create(&fp, &f) != AEROSERV_OK) return 1;
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.max_iter = 50000;
+    aeroserv_flow_steady_report r;
+    t0 = bench_now();
+    aeroserv_status st = aeroserv_flow_solve_steady(f, &o, &r);
+    double t_lusgs = bench_now() - t0;
+    aeroserv_flow_loads L;
+    aeroserv_flow_get_loads(f, &L);
+    /* explicit RK5 cost: 200 iterations from the converged state */
+    aeroserv_flow_steady_opts rk;
+    aeroserv_flow_steady_opts_init(&rk);
+    rk.scheme = AEROSERV_STEADY_RK5;
+    rk.max_iter = 200;
+    rk.orders = 19;
+    aeroserv_flow_steady_report rr;
+    t0 = bench_now();
+    aeroserv_flow_solve_steady(f, &rk, &rr);
+    double t_rk = bench_now() - t0;
+    printf("mesh            %s\n", spec);
+    printf("nodes           %zu\n", n.n_nodes);
+    printf("edges           %zu\n", n.n_edges);
+    printf("mesh set-up     %.3f s\n", t_mesh);
+    printf("LU-SGS          %s: %d iterations, %.2f orders, %.3f s (%.1f ns per edge per iteration)\n",
+           st == AEROSERV_OK ? "converged" : "NOT converged", r.iterations, r.orders, t_lusgs,
+           1e9 * t_lusgs / r.iterations / (double)n.n_edges);
+    printf("loads           Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", L.cl, L.cd, L.cm);
+    printf("RK5             %d iterations, %.3f s: %.1f ns per edge per Runge-Kutta stage\n", rr.iterations, t_rk,
+           1e9 * t_rk / rr.iterations / 5.0 / (double)n.n_edges);
+    printf("peak memory     %.1f MiB (%.2f kB per node)\n", bench_peak_mib(),
+           bench_peak_mib() * 1024.0 / (double)n.n_nodes);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+    return st == AEROSERV_OK ? 0 : 2;
+}
