@@ -170,6 +170,7 @@ if(AEROSERV_DOXYGEN)
 endif()
 
 add_subdirectory(bench)
+add_subdirectory(validation)
 
 if(AEROSERV_BUILD_TESTS)
   enable_testing()

@@ -99,6 +99,7 @@ static int next_line(su2_reader *s)
 static aeroserv_status parse_count_token(su2_reader *s, const char *kw, const char *tok,
                                          long *out)
 {
+    *out = 0; /* defined on failure too */
     long v;
     if (aeroserv__parse_long(tok, &v) != 0 || v < 0 || v > INT_MAX)
         return aeroserv__fail(s->e, AEROSERV_ERR_PARSE, "%s:%ld: invalid %s= count '%.40s'",
@@ -109,6 +110,7 @@ static aeroserv_status parse_count_token(su2_reader *s, const char *kw, const ch
 
 static aeroserv_status parse_count(su2_reader *s, const char *kw, long *out)
 {
+    *out = 0; /* defined on failure too */
     char copy[48], *tok[2];
     snprintf(copy, sizeof copy, "%s", s->val);
     int n = aeroserv__split_tokens(s->val, tok, 2);
@@ -137,6 +139,7 @@ static const char *su2_type_name(long t)
 static aeroserv_status parse_node(su2_reader *s, const char *what, size_t k, const char *tok,
                                   int *out)
 {
+    *out = 0; /* defined on failure too */
     long v;
     if (aeroserv__parse_long(tok, &v) != 0)
         return aeroserv__fail(s->e, AEROSERV_ERR_PARSE, "%s:%ld: %s %zu: invalid node index '%.40s'",
