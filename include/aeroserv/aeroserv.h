@@ -11,5 +11,6 @@
 #include "aeroserv/mesh.h"
 #include "aeroserv/case.h"
 #include "aeroserv/flow.h"
+#include "aeroserv/structure.h"
 
 #endif
