@@ -12,5 +12,6 @@
 #include "aeroserv/case.h"
 #include "aeroserv/flow.h"
 #include "aeroserv/structure.h"
+#include "aeroserv/coupled.h"
 
 #endif

@@ -1,0 +1,147 @@
+/**
+ * @file coupled.h
+ * @brief Fluid-structure-mesh coupling: the typical section moved by the Euler loads.
+ *
+ * Two time schemes:
+ * - AEROSERV_COUPLED_EXPLICIT: the paper's monolithic scheme. Flow and structure advance
+ *   in the same five Runge-Kutta stages with one global time step; at every stage the
+ *   structure takes the loads of the previous stage, the deformer moves the grid to the
+ *   new structural position and the flow's ALE fluxes follow the grid.
+ * - AEROSERV_COUPLED_DUAL: the fast mode. The flow takes a BDF2 dual-time step on the grid
+ *   of a predicted structural position q + dt q' + dt^2/2 q''; the structure is then
+ *   corrected by BDF2 with the new loads (a staggered scheme, second order in time).
+ */
+#ifndef AEROSERV_COUPLED_H
+#define AEROSERV_COUPLED_H
+
+#include "aeroserv/common.h"
+#include "aeroserv/flow.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Opaque coupled system (borrows a flow, a structure and a deformer). */
+typedef struct aeroserv_coupled aeroserv_coupled;
+/** @brief Opaque typical section (structure.h). */
+typedef struct aeroserv_structure aeroserv_structure;
+/** @brief Opaque mesh deformer (deform.h). */
+typedef struct aeroserv_deformer aeroserv_deformer;
+
+/** @brief Coupled time schemes. */
+enum aeroserv_coupled_scheme {
+    AEROSERV_COUPLED_EXPLICIT = 0, /**< monolithic five-stage Runge-Kutta (the paper's) */
+    AEROSERV_COUPLED_DUAL = 1      /**< dual time stepping, staggered BDF2 structure */
+};
+
+/** @brief Parameters of aeroserv_coupled_create(). Initialise with aeroserv_coupled_params_init(). */
+typedef struct aeroserv_coupled_params {
+    size_t struct_size;          /**< set by params_init */
+    aeroserv_flow *flow;         /**< flow (borrowed; its state is the initial flow) */
+    aeroserv_structure *structure; /**< structure (borrowed) */
+    aeroserv_deformer *deformer; /**< deformer of the flow's mesh (borrowed) */
+    int scheme;                  /**< AEROSERV_COUPLED_EXPLICIT (default) or AEROSERV_COUPLED_DUAL */
+    double dt;                   /**< time step, flow time c/a_inf, > 0 (required) */
+    double pivot_x;              /**< elastic axis in the undeformed grid, chords (default 0.4, a = -0.2) */
+    double pivot_y;              /**< (default 0) */
+    double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75) */
+    double hinge_y;              /**< (default 0) */
+    int dual_max_inner;          /**< dual: inner iterations at most (default 100) */
+    double dual_orders;          /**< dual: inner residual drop, orders (default 3) */
+    aeroserv_log_fn log;         /**< optional log callback */
+    void *log_user;              /**< its user pointer */
+    char *error_text;            /**< optional buffer for a failed create's message */
+    size_t error_text_size;      /**< its size */
+} aeroserv_coupled_params;
+
+/** @brief What the last step did. */
+typedef struct aeroserv_coupled_report {
+    long step;                   /**< steps done since create */
+    double time;                 /**< flow time */
+    int inner;                   /**< dual: inner iterations of the last step (0 explicit) */
+    double inner_orders;         /**< dual: residual drop reached */
+} aeroserv_coupled_report;
+
+/** @brief Defaults. @param[out] p parameters. @since 0.1 */
+AEROSERV_API void aeroserv_coupled_params_init(aeroserv_coupled_params *p);
+
+/**
+ * @brief Couple a flow, a structure and a deformer. The structure starts at rest at
+ *        q = 0 and the grid is put there.
+ * @param[in] p parameters. @param[out] out new handle, NULL on failure.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (a missing handle); AEROSERV_ERR_OUT_OF_RANGE
+ *         (dt, scheme); a failure of the deformer; AEROSERV_ERR_NO_MEMORY.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aeroserv_coupled **out);
+
+/** @brief Destroy (NULL accepted); the borrowed handles are not touched. @param[in] c handle. @since 0.1 */
+AEROSERV_API void aeroserv_coupled_destroy(aeroserv_coupled *c);
+
+/** @brief Latest failure text. @param[in] c handle. @since 0.1 */
+AEROSERV_API const char *aeroserv_coupled_last_error(const aeroserv_coupled *c);
+
+/**
+ * @brief Set the structural state (displacements q and velocities q', n_dof values each:
+ *        h/b, alpha, beta in radians; velocities per flow time) and move the grid there.
+ * @param[in,out] c handle. @param[in] q displacements. @param[in] qdot velocities.
+ * @return AEROSERV_OK, AEROSERV_ERR_INVALID_ARG, a deformer failure.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_set_state(aeroserv_coupled *c, const double *q, const double *qdot);
+
+/**
+ * @brief Impulse: add @p dqdot to the structural velocities now (e.g. the paper's
+ *        plunge-velocity disturbance dh'/b).
+ * @param[in,out] c handle. @param[in] dqdot n_dof velocity increments.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_add_velocity(aeroserv_coupled *c, const double *dqdot);
+
+/** @brief Structural state (n_dof values each; either may be NULL). @param[in] c handle.
+ *  @param[out] q displacements. @param[out] qdot velocities. @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_state(const aeroserv_coupled *c, double *q, double *qdot);
+
+/**
+ * @brief Flap angle (radians) of a 2-DOF structure, reached at the end of the next step and
+ *        interpolated linearly within it: the actuator's command. Ignored with 3 DOF.
+ * @param[in,out] c handle. @param[in] beta flap angle at the end of the next step.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_set_flap(aeroserv_coupled *c, double beta);
+
+/** @brief Current flap angle, radians. @param[in] c handle. @param[out] beta angle. @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_flap(const aeroserv_coupled *c, double *beta);
+
+/**
+ * @brief One coupled time step.
+ * @param[in,out] c handle.
+ * @return AEROSERV_OK; a flow failure (AEROSERV_ERR_NONPHYSICAL ... with the flow's message,
+ *         the flow and structure kept at the step's start); a deformer failure
+ *         (AEROSERV_ERR_BAD_MESH: the motion folds the grid).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c);
+
+/** @brief What the last step did. @param[in] c handle. @param[out] r report. @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_report(const aeroserv_coupled *c, aeroserv_coupled_report *r);
+
+/** @brief Loads of the current state (C_m about the elastic axis). @param[in] c handle.
+ *  @param[out] loads loads. @since 0.1 */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_loads(const aeroserv_coupled *c, aeroserv_flow_loads *loads);
+
+/**
+ * @brief Vertical acceleration (positive up, in a_inf^2/c) of the point of the chord at
+ *        x/c = @p x_station, from the structural accelerations of the current state
+ *        (small-angle kinematics): -h'' - (x - x_ea) alpha''.
+ * @param[in] c handle. @param[in] x_station chord station. @param[out] acc acceleration.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_acceleration(const aeroserv_coupled *c, double x_station,
+                                                               double *acc);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROSERV_COUPLED_H */

@@ -1,0 +1,322 @@
+/* The coupled fluid-structure-mesh system. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../common/common_internal.h"
+#include "../flow/flow_internal.h"
+#include "aeroserv/coupled.h"
+#include "aeroserv/deform.h"
+#include "aeroserv/structure.h"
+
+static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
+
+struct aeroserv_coupled {
+    aeroserv__err err;
+    aeroserv_flow *flow;
+    aeroserv_structure *st;
+    aeroserv_deformer *def;
+    int scheme, n;
+    double dt;
+    double px, py, hx, hy;
+    int dual_max_inner;
+    double dual_orders;
+    double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
+    int have_prev;                         /* dual: x^{n-1} available (BDF2) */
+    double beta0, beta1;                   /* 2-DOF flap: start and end of the step */
+    long nstep;
+    aeroserv_coupled_report rep;
+    size_t nn;
+};
+
+void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
+{
+    if (!p) return;
+    memset(p, 0, sizeof *p);
+    p->struct_size = sizeof *p;
+    p->scheme = AEROSERV_COUPLED_EXPLICIT;
+    p->pivot_x = 0.4;
+    p->hinge_x = 0.75;
+    p->dual_max_inner = 100;
+    p->dual_orders = 3.0;
+}
+
+void aeroserv_coupled_destroy(aeroserv_coupled *c) { free(c); }
+
+const char *aeroserv_coupled_last_error(const aeroserv_coupled *c) { return c ? c->err.text : ""; }
+
+/* alpha, h (chords), beta of a structural state at a flap value for 2-DOF */
+static void motion_of(const aeroserv_coupled *c, const double *x, double beta2, double *al, double *h, double *be)
+{
+    *h = 0.5 * x[0];
+    *al = x[1];
+    *be = c->n == 3 ? x[2] : beta2;
+}
+
+/* Move the grid to a structural position and the flow's reference points with it. */
+static aeroserv_status place(aeroserv_coupled *c, const double *x, double beta2, double *gx, double *gy)
+{
+    double al, h, be;
+    motion_of(c, x, beta2, &al, &h, &be);
+    aeroserv_status st = aeroserv_deformer_step(c->def, al, h, be, gx, gy, c->nn);
+    if (st != AEROSERV_OK)
+        return aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_deformer_last_error(c->def));
+    double ca = cos(al), sa = sin(al);
+    double dx = c->hx - c->px, dy = c->hy - c->py;
+    double hx = c->px + dx * ca + dy * sa, hy = c->py - dx * sa + dy * ca - h;
+    return aeroserv_flow_set_reference_points(c->flow, c->px, c->py - h, hx, hy);
+}
+
+static void loads_of(const aeroserv_flow *f, aeroserv_structure_loads *sl)
+{
+    aeroserv_flow_loads L;
+    aeroserv_flow_get_loads(f, &L);
+    sl->cl = L.cl;
+    sl->cm = L.cm;
+    sl->ch = L.ch;
+}
+
+aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aeroserv_coupled **out)
+{
+    aeroserv__err e;
+    aeroserv__err_init(&e, NULL, NULL);
+    if (!out) return AEROSERV_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!p || p->struct_size < offsetof(aeroserv_coupled_params, error_text_size) + sizeof(size_t))
+        return AEROSERV_ERR_INVALID_ARG;
+    aeroserv__err_init(&e, p->log, p->log_user);
+    aeroserv_status st;
+    if (!p->flow || !p->structure || !p->deformer) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "coupled: flow, structure and deformer are all required");
+        goto fail;
+    }
+    if (!(isfinite(p->dt) && p->dt > 0)) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: dt = %g: must be > 0", p->dt);
+        goto fail;
+    }
+    if (p->scheme != AEROSERV_COUPLED_EXPLICIT && p->scheme != AEROSERV_COUPLED_DUAL) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: scheme = %d: unknown", p->scheme);
+        goto fail;
+    }
+    if (p->dual_max_inner < 1 || !(p->dual_orders > 0)) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: dual_max_inner = %d, dual_orders = %g: out of range",
+                            p->dual_max_inner, p->dual_orders);
+        goto fail;
+    }
+    aeroserv_coupled *c = calloc(1, sizeof *c);
+    if (!c) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "coupled: out of memory");
+        goto fail;
+    }
+    c->err = e;
+    c->flow = p->flow;
+    c->st = p->structure;
+    c->def = p->deformer;
+    c->scheme = p->scheme;
+    c->dt = p->dt;
+    c->px = p->pivot_x;
+    c->py = p->pivot_y;
+    c->hx = p->hinge_x;
+    c->hy = p->hinge_y;
+    c->dual_max_inner = p->dual_max_inner;
+    c->dual_orders = p->dual_orders;
+    c->n = aeroserv_structure_get_ndof(c->st);
+    c->nn = p->flow->nn;
+    *out = c;
+    double zero[3] = {0, 0, 0};
+    st = aeroserv_coupled_set_state(c, zero, zero);
+    if (st != AEROSERV_OK) {
+        aeroserv__export_error(&c->err, p->error_text, p->error_text_size);
+        free(c);
+        *out = NULL;
+        return st;
+    }
+    return AEROSERV_OK;
+fail:
+    aeroserv__export_error(&e, p ? p->error_text : NULL, p ? p->error_text_size : 0);
+    return st;
+}
+
+aeroserv_status aeroserv_coupled_set_state(aeroserv_coupled *c, const double *q, const double *qdot)
+{
+    if (!c || !q || !qdot) return AEROSERV_ERR_INVALID_ARG;
+    for (int i = 0; i < c->n; i++) {
+        if (!isfinite(q[i]) || !isfinite(qdot[i]))
+            return aeroserv__fail(&c->err, AEROSERV_ERR_OUT_OF_RANGE, "coupled: state component %d not finite", i);
+        c->xs[i] = q[i];
+        c->xs[c->n + i] = qdot[i];
+    }
+    c->have_prev = 0;
+    aeroserv_flow *f = c->flow;
+    aeroserv_status st = place(c, c->xs, c->beta1, f->xs, f->ys);
+    if (st != AEROSERV_OK) return st;
+    /* the flow's grid jumps there: static metrics of the new grid, dual-time history reset */
+    memcpy(f->x, f->xs, c->nn * sizeof(double));
+    memcpy(f->y, f->ys, c->nn * sizeof(double));
+    aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+    f->moving = 0;
+    f->dt_prev = 0;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_add_velocity(aeroserv_coupled *c, const double *dqdot)
+{
+    if (!c || !dqdot) return AEROSERV_ERR_INVALID_ARG;
+    for (int i = 0; i < c->n; i++) c->xs[c->n + i] += dqdot[i];
+    c->have_prev = 0; /* the BDF2 history no longer holds */
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_get_state(const aeroserv_coupled *c, double *q, double *qdot)
+{
+    if (!c) return AEROSERV_ERR_INVALID_ARG;
+    for (int i = 0; i < c->n; i++) {
+        if (q) q[i] = c->xs[i];
+        if (qdot) qdot[i] = c->xs[c->n + i];
+    }
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_set_flap(aeroserv_coupled *c, double beta)
+{
+    if (!c) return AEROSERV_ERR_INVALID_ARG;
+    if (!isfinite(beta)) return aeroserv__fail(&c->err, AEROSERV_ERR_OUT_OF_RANGE, "coupled: flap angle not finite");
+    c->beta1 = beta;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_get_flap(const aeroserv_coupled *c, double *beta)
+{
+    if (!c || !beta) return AEROSERV_ERR_INVALID_ARG;
+    *beta = c->n == 3 ? c->xs[2] : c->beta0;
+    return AEROSERV_OK;
+}
+
+/* Explicit monolithic stage: structure from the previous stage's loads, grid moved. */
+static aeroserv_status explicit_stage(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
+{
+    (void)t;
+    aeroserv_coupled *c = user;
+    int m = 2 * c->n, k = stage - 1;
+    aeroserv_structure_loads sl;
+    loads_of(f, &sl);
+    double d[6];
+    aeroserv_structure_get_derivative(c->st, c->xsk, &sl, NULL, d);
+    for (int i = 0; i < m; i++) c->xsk[i] = c->xs0[i] + RK_ALPHA[k] * c->dt * d[i];
+    double beta2 = c->beta0 + RK_ALPHA[k] * (c->beta1 - c->beta0);
+    return place(c, c->xsk, beta2, x, y);
+}
+
+static aeroserv_status dual_motion(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
+{
+    (void)stage;
+    (void)t;
+    (void)f;
+    aeroserv_coupled *c = user;
+    return place(c, c->xsk, c->beta1, x, y);
+}
+
+/* BDF corrector of the linear structure: (c0 I - dt A) x = rhs. */
+static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure_loads *sl)
+{
+    int m = 2 * c->n;
+    double A[36], g[6], e[6], col[6], rhs[6];
+    lapack_int piv[6];
+    double zero[6] = {0, 0, 0, 0, 0, 0};
+    aeroserv_structure_get_derivative(c->st, zero, sl, NULL, g);
+    const int bdf2 = c->have_prev;
+    const double c0 = bdf2 ? 1.5 : 1.0;
+    for (int j = 0; j < m; j++) {
+        memset(e, 0, sizeof e);
+        e[j] = 1.0;
+        aeroserv_structure_get_derivative(c->st, e, NULL, NULL, col);
+        for (int i = 0; i < m; i++) A[i * m + j] = (i == j ? c0 : 0.0) - c->dt * col[i];
+    }
+    for (int i = 0; i < m; i++)
+        rhs[i] = (bdf2 ? 2.0 * c->xs[i] - 0.5 * c->xsm1[i] : c->xs[i]) + c->dt * g[i];
+    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, piv, rhs, 1);
+    if (info != 0)
+        return aeroserv__fail(&c->err, AEROSERV_ERR_LAPACK, "coupled: structural BDF solve failed (info %d)", (int)info);
+    memcpy(c->xsm1, c->xs, sizeof c->xs);
+    memcpy(c->xs, rhs, (size_t)m * sizeof(double));
+    c->have_prev = 1;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
+{
+    if (!c) return AEROSERV_ERR_INVALID_ARG;
+    int m = 2 * c->n;
+    aeroserv_status st;
+    memcpy(c->xs0, c->xs, sizeof c->xs);
+    memcpy(c->xsk, c->xs, sizeof c->xs);
+    c->rep.inner = 0;
+    c->rep.inner_orders = 0;
+    if (c->scheme == AEROSERV_COUPLED_EXPLICIT) {
+        st = aeroserv_flow_step(c->flow, c->dt, explicit_stage, c);
+        if (st != AEROSERV_OK) {
+            memcpy(c->xs, c->xs0, sizeof c->xs);
+            if (c->err.text[0] == '\0' || c->err.status != st)
+                aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(c->flow));
+            return st;
+        }
+        memcpy(c->xs, c->xsk, (size_t)m * sizeof(double));
+    } else {
+        /* predictor q + dt q' + dt^2/2 q'' with the loads of now */
+        aeroserv_structure_loads sl;
+        loads_of(c->flow, &sl);
+        double d[6];
+        aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
+        for (int i = 0; i < c->n; i++) {
+            c->xsk[i] = c->xs[i] + c->dt * c->xs[c->n + i] + 0.5 * c->dt * c->dt * d[c->n + i];
+            c->xsk[c->n + i] = c->xs[c->n + i] + c->dt * d[c->n + i];
+        }
+        aeroserv_flow_dual_opts o;
+        aeroserv_flow_dual_opts_init(&o);
+        o.max_inner = c->dual_max_inner;
+        o.orders = c->dual_orders;
+        aeroserv_flow_dual_report r;
+        st = aeroserv_flow_step_dual(c->flow, c->dt, dual_motion, c, &o, &r);
+        if (st != AEROSERV_OK) {
+            if (c->err.text[0] == '\0' || c->err.status != st)
+                aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(c->flow));
+            return st;
+        }
+        c->rep.inner = r.inner;
+        c->rep.inner_orders = r.orders;
+        loads_of(c->flow, &sl);
+        st = bdf_correct(c, &sl);
+        if (st != AEROSERV_OK) return st;
+    }
+    c->beta0 = c->beta1;
+    c->nstep++;
+    c->rep.step = c->nstep;
+    c->rep.time = aeroserv_flow_get_time(c->flow);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_get_report(const aeroserv_coupled *c, aeroserv_coupled_report *r)
+{
+    if (!c || !r) return AEROSERV_ERR_INVALID_ARG;
+    *r = c->rep;
+    r->time = aeroserv_flow_get_time(c->flow);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_coupled_get_loads(const aeroserv_coupled *c, aeroserv_flow_loads *loads)
+{
+    if (!c || !loads) return AEROSERV_ERR_INVALID_ARG;
+    return aeroserv_flow_get_loads(c->flow, loads);
+}
+
+aeroserv_status aeroserv_coupled_get_acceleration(const aeroserv_coupled *c, double x_station, double *acc)
+{
+    if (!c || !acc) return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_structure_loads sl;
+    loads_of(c->flow, &sl);
+    double d[6];
+    aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
+    *acc = -0.5 * d[c->n] - (x_station - c->px) * d[c->n + 1];
+    return AEROSERV_OK;
+}
