@@ -13,5 +13,6 @@
 #include "aeroserv/flow.h"
 #include "aeroserv/structure.h"
 #include "aeroserv/coupled.h"
+#include "aeroserv/linflutter.h"
 
 #endif
