@@ -14,5 +14,7 @@
 #include "aeroserv/structure.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/linflutter.h"
+#include "aeroserv/filter.h"
+#include "aeroserv/actuator.h"
 
 #endif

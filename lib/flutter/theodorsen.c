@@ -611,7 +611,7 @@ static aeroserv_status pk_track_excl(const lf_model *m, int j, double U, const d
     int have = 0;
     double bd = HUGE_VAL;
     for (int r = 0; r < n; ++r) {
-        double complex p;
+        double complex p = 0.0;
         LF_TRY(pk_sheet_root(m, U, order[r], w0, &p, e));
         int dup = 0;
         for (int t = 0; t < nt; ++t)
@@ -665,7 +665,7 @@ typedef struct pk_state {
 static aeroserv_status pk_start(const lf_model *m, double U0, pk_state *st, aeroserv__err *e)
 {
     int n = m->n, n2 = 2 * n;
-    double complex ev[6], pos[6];
+    double complex ev[6] = {0}, pos[6] = {0};
     int np = 0;
     LF_TRY(pk_eigs(m, U0, 1.0 / U0, ev, e));
     for (int i = 0; i < n2; ++i)
