@@ -16,5 +16,7 @@
 #include "aeroserv/linflutter.h"
 #include "aeroserv/filter.h"
 #include "aeroserv/actuator.h"
+#include "aeroserv/estimator.h"
+#include "aeroserv/controller.h"
 
 #endif
