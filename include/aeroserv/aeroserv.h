@@ -18,5 +18,6 @@
 #include "aeroserv/actuator.h"
 #include "aeroserv/estimator.h"
 #include "aeroserv/controller.h"
+#include "aeroserv/identify.h"
 
 #endif
