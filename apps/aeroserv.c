@@ -12,6 +12,11 @@ static void usage(FILE *f)
             "commands:\n"
             "  mesh       generate or read the mesh of a case; print its quality report;\n"
             "             write mesh.vtu (ParaView) and mesh_near.png, mesh_far.png (gnuplot)\n"
+            "  steady     converge a steady flow ([flow], [steady]); write steady_history.csv,\n"
+            "             wall_cp.csv, flow.vtu, cp.png, summary.txt; exit 0 converged,\n"
+            "             3 not converged, 1 error\n"
+            "  forced     prescribed pitch/plunge/flap motion ([motion], [deform]); write\n"
+            "             forced_history.csv, snapshots, cl_alpha.png, cm_alpha.png, history.png\n"
             "  case       --doc [FILE]: write the case-file reference (Markdown);\n"
             "             --write FILE: write the case (defaults + file + --set) as INI\n"
             "  version    print the library version\n"
@@ -76,6 +81,8 @@ int main(int argc, char **argv)
     o.argv = rest;
     if (strcmp(o.command, "mesh") == 0) return cmd_mesh(&o);
     if (strcmp(o.command, "case") == 0) return cmd_case(&o);
+    if (strcmp(o.command, "steady") == 0) return cmd_steady(&o);
+    if (strcmp(o.command, "forced") == 0) return cmd_forced(&o);
     if (strcmp(o.command, "version") == 0 || strcmp(o.command, "--version") == 0) {
         printf("aeroserv %s\n", aeroserv_version_string());
         return 0;

@@ -227,3 +227,130 @@ int app_gnuplot(const char *script, const char *png_tmp, const char *png)
     }
     return 0;
 }
+
+double app_real(const aeroserv_case *c, const char *section, const char *key)
+{
+    return get_real(c, section, key);
+}
+
+long app_int(const aeroserv_case *c, const char *section, const char *key)
+{
+    return get_int(c, section, key);
+}
+
+const char *app_string(const aeroserv_case *c, const char *section, const char *key)
+{
+    return get_str(c, section, key);
+}
+
+/* Shortest text that reads back as v. */
+static void format_real(double v, char *buf, size_t size)
+{
+    snprintf(buf, size, "%.15g", v);
+    if (strtod(buf, NULL) != v) snprintf(buf, size, "%.17g", v);
+}
+
+void app_key_origin(const aeroserv_case *c, const char *section, const char *key, char *buf, size_t size)
+{
+    char val[512] = "";
+    double r;
+    long i;
+    int b;
+    const char *s;
+    if (aeroserv_case_get_real(c, section, key, &r) == AEROSERV_OK)
+        format_real(r, val, sizeof val);
+    else if (aeroserv_case_get_int(c, section, key, &i) == AEROSERV_OK)
+        snprintf(val, sizeof val, "%ld", i);
+    else if (aeroserv_case_get_bool(c, section, key, &b) == AEROSERV_OK)
+        snprintf(val, sizeof val, "%s", b ? "true" : "false");
+    else if (aeroserv_case_get_string(c, section, key, &s) == AEROSERV_OK)
+        snprintf(val, sizeof val, "%s", s);
+    const char *file = NULL;
+    long line = 0;
+    aeroserv_case_get_source(c, section, key, &file, &line);
+    if (!file) file = "?";
+    if (line > 0)
+        snprintf(buf, size, "%s:%ld: [%s] %s = %s", file, line, section, key, val);
+    else
+        snprintf(buf, size, "%s: [%s] %s = %s", file, section, key, val);
+}
+
+void app_report_refusal(const aeroserv_case *c, const char *msg, const app_key_map *map, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (strstr(msg, map[k].pattern)) {
+            char origin[1024];
+            app_key_origin(c, map[k].section, map[k].key, origin, sizeof origin);
+            app_error("%s: refused: %s", origin, msg);
+            return;
+        }
+    }
+    app_error("%s", msg);
+}
+
+/* Library names of the flow solver's parameters and the case keys they come from. */
+static const app_key_map flow_keys[] = {
+    {"mach = ", "flow", "mach"},
+    {"alpha_deg = ", "flow", "alpha"},
+    {"gamma = ", "flow", "gamma"},
+    {"cfl = ", "flow", "cfl"},
+    {"k2 = ", "flow", "k2"},
+    {"k4 = ", "flow", "k4"},
+    {"irs_eps = ", "steady", "irs_eps"},
+    {"moment or hinge point", "flow", "moment_x"},
+    {"max_iter = ", "steady", "max_iter"},
+    {"orders = ", "steady", "orders"},
+    {"LU-SGS needs", "steady", "cfl_max"},
+    {"unknown scheme", "steady", "scheme"},
+};
+
+aeroserv_flow *app_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = mesh;
+    fp.mach = get_real(c, "flow", "mach");
+    fp.alpha_deg = get_real(c, "flow", "alpha");
+    fp.gamma = get_real(c, "flow", "gamma");
+    fp.k2 = get_real(c, "flow", "k2");
+    fp.k4 = get_real(c, "flow", "k4");
+    fp.cfl = get_real(c, "flow", "cfl");
+    fp.irs_eps = get_real(c, "steady", "irs_eps");
+    fp.moment_x = get_real(c, "flow", "moment_x");
+    fp.moment_y = get_real(c, "flow", "moment_y");
+    fp.hinge_x = get_real(c, "flow", "hinge_x");
+    fp.hinge_y = get_real(c, "flow", "hinge_y");
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    aeroserv_flow *flow = NULL;
+    aeroserv_status st = aeroserv_flow_create(&fp, &flow);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), flow_keys, sizeof flow_keys / sizeof flow_keys[0]);
+        return NULL;
+    }
+    return flow;
+}
+
+void app_steady_opts(const aeroserv_case *c, aeroserv_flow_steady_opts *o)
+{
+    aeroserv_flow_steady_opts_init(o);
+    o->max_iter = (int)get_int(c, "steady", "max_iter");
+    o->orders = get_real(c, "steady", "orders");
+    o->load_tol = get_real(c, "steady", "load_tol");
+    o->progress_every = (int)get_int(c, "steady", "progress_every");
+    o->scheme = strcmp(get_str(c, "steady", "scheme"), "rk5") == 0 ? AEROSERV_STEADY_RK5 : AEROSERV_STEADY_LUSGS;
+    o->cfl_start = get_real(c, "steady", "cfl_start");
+    o->cfl_max = get_real(c, "steady", "cfl_max");
+    o->cfl_growth = get_real(c, "steady", "cfl_growth");
+    o->omega = get_real(c, "steady", "omega");
+}
+
+void app_report_flow_error(const aeroserv_case *c, const aeroserv_flow *flow, aeroserv_status st)
+{
+    const char *msg = aeroserv_flow_last_error(flow);
+    if (st == AEROSERV_ERR_OUT_OF_RANGE || st == AEROSERV_ERR_INVALID_ARG)
+        app_report_refusal(c, msg[0] ? msg : aeroserv_strerror(st), flow_keys, sizeof flow_keys / sizeof flow_keys[0]);
+    else
+        app_error("%s", msg[0] ? msg : aeroserv_strerror(st));
+}

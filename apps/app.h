@@ -44,7 +44,46 @@ aeroserv_mesh *app_build_mesh(const aeroserv_case *c);
  * 1 if gnuplot is missing (warned), -1 on failure (reported). */
 int app_gnuplot(const char *script, const char *png_tmp, const char *png);
 
+/* "file:line: [section] key = value" naming where a key's value came from ("command
+ * line: ..." or "default: ..." when it was not set in a file). */
+void app_key_origin(const aeroserv_case *c, const char *section, const char *key, char *buf, size_t size);
+
+/* How a library's name for a parameter maps to a case key: a message of the library that
+ * contains `pattern` is about [section] key. */
+typedef struct app_key_map {
+    const char *pattern;
+    const char *section;
+    const char *key;
+} app_key_map;
+
+/* Report a library failure message: prefixed by the origin of the first key of `map`
+ * whose pattern occurs in it, as is otherwise. */
+void app_report_refusal(const aeroserv_case *c, const char *msg, const app_key_map *map, size_t n);
+
+/* The flow of the case ([flow] on the mesh). NULL on error (reported with the origin of a
+ * refused value). */
+aeroserv_flow *app_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh);
+
+/* Steady options from [steady] (no progress callback). */
+void app_steady_opts(const aeroserv_case *c, aeroserv_flow_steady_opts *o);
+
+/* Report a failed flow call (steady solve, step), naming a refused case value's origin. */
+void app_report_flow_error(const aeroserv_case *c, const aeroserv_flow *flow, aeroserv_status st);
+
+/* Case getters that return the value (0 / "" for a key of another type). */
+double app_real(const aeroserv_case *c, const char *section, const char *key);
+long app_int(const aeroserv_case *c, const char *section, const char *key);
+const char *app_string(const aeroserv_case *c, const char *section, const char *key);
+
+/* Converge the flow with the [steady] options, with a progress line (prefix before it);
+ * steady_history.csv goes to history_dir unless NULL. Returns the solver's status,
+ * reported unless AEROSERV_OK or AEROSERV_ERR_NOT_CONVERGED. */
+int app_run_steady(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
+                   aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir);
+
 int cmd_mesh(const app_options *o);
 int cmd_case(const app_options *o);
+int cmd_steady(const app_options *o);
+int cmd_forced(const app_options *o);
 
 #endif

@@ -11,6 +11,7 @@
 #include "aeroserv/mesh.h"
 #include "aeroserv/case.h"
 #include "aeroserv/flow.h"
+#include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/linflutter.h"

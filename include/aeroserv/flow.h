@@ -252,6 +252,17 @@ AEROSERV_API aeroserv_status aeroserv_flow_set_reference_points(aeroserv_flow *f
 AEROSERV_API aeroserv_status aeroserv_flow_get_field(const aeroserv_flow *flow, aeroserv_field field,
                                                      double *out, size_t n);
 
+/**
+ * @brief Put the grid somewhere without a time step (e.g. at a run's starting position):
+ *        coordinates copied, metrics recomputed, dual-time history reset (the next dual
+ *        step is BDF1); the state is kept.
+ * @param[in,out] flow the flow. @param[in] x,y n_nodes coordinates. @param[in] n their count.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG; AEROSERV_ERR_SIZE_MISMATCH;
+ *         AEROSERV_ERR_BAD_MESH (a non-positive dual area: node named; the grid is left as it was).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_set_grid(aeroserv_flow *flow, const double *x, const double *y, size_t n);
+
 /** @brief Current grid coordinates (n = n_nodes). @since 0.1 */
 AEROSERV_API aeroserv_status aeroserv_flow_get_grid(const aeroserv_flow *flow, double *x, double *y, size_t n);
 

@@ -59,7 +59,14 @@ static aeroserv_status place(aeroserv_coupled *c, const double *x, double beta2,
 {
     double al, h, be;
     motion_of(c, x, beta2, &al, &h, &be);
-    aeroserv_status st = aeroserv_deformer_step(c->def, al, h, be, gx, gy, c->nn);
+    aeroserv_status st = AEROSERV_OK;
+    /* dual time moves the grid once per large step: converge the flap springs then */
+    if (c->scheme == AEROSERV_COUPLED_DUAL && be != 0) {
+        st = aeroserv_deformer_solve_springs(c->def, be, 1e-10, 100000, NULL);
+        if (st == AEROSERV_ERR_NOT_CONVERGED) st = AEROSERV_OK;
+        if (st != AEROSERV_OK) return aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_deformer_last_error(c->def));
+    }
+    st = aeroserv_deformer_step(c->def, al, h, be, gx, gy, c->nn);
     if (st != AEROSERV_OK)
         return aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_deformer_last_error(c->def));
     double ca = cos(al), sa = sin(al);
@@ -149,14 +156,11 @@ aeroserv_status aeroserv_coupled_set_state(aeroserv_coupled *c, const double *q,
     }
     c->have_prev = 0;
     aeroserv_flow *f = c->flow;
+    /* f->xs, f->ys are the flow's scratch grid, free between steps */
     aeroserv_status st = place(c, c->xs, c->beta1, f->xs, f->ys);
     if (st != AEROSERV_OK) return st;
-    /* the flow's grid jumps there: static metrics of the new grid, dual-time history reset */
-    memcpy(f->x, f->xs, c->nn * sizeof(double));
-    memcpy(f->y, f->ys, c->nn * sizeof(double));
-    aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
-    f->moving = 0;
-    f->dt_prev = 0;
+    st = aeroserv_flow_set_grid(f, f->xs, f->ys, c->nn); /* the grid jumps there */
+    if (st != AEROSERV_OK) return aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(f));
     return AEROSERV_OK;
 }
 

@@ -795,3 +795,29 @@ aeroserv_status aeroserv_flow_get_shocks(const aeroserv_flow *f, double *xu, dou
     }
     return AEROSERV_OK;
 }
+
+aeroserv_status aeroserv_flow_set_grid(aeroserv_flow *f, const double *x, const double *y, size_t n)
+{
+    if (!f || !x || !y) return AEROSERV_ERR_INVALID_ARG;
+    if (n != f->nn)
+        return aeroserv__fail(&f->err, AEROSERV_ERR_SIZE_MISMATCH, "flow: grid arrays of %zu entries given, %zu needed", n,
+                              f->nn);
+    memcpy(f->x0, f->x, n * sizeof(double));
+    memcpy(f->y0, f->y, n * sizeof(double));
+    memcpy(f->x, x, n * sizeof(double));
+    memcpy(f->y, y, n * sizeof(double));
+    static_metrics(f);
+    for (size_t i = 0; i < n; i++) {
+        if (!(f->vol[i] > 0) || !isfinite(x[i]) || !isfinite(y[i])) {
+            aeroserv_status st = aeroserv__fail(&f->err, AEROSERV_ERR_BAD_MESH,
+                                                "flow: grid refused: node %zu at (%.6g, %.6g) has dual area %.3g", i,
+                                                x[i], y[i], f->vol[i]);
+            memcpy(f->x, f->x0, n * sizeof(double));
+            memcpy(f->y, f->y0, n * sizeof(double));
+            static_metrics(f);
+            return st;
+        }
+    }
+    f->dt_prev = 0;
+    return AEROSERV_OK;
+}
