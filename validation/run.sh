@@ -15,3 +15,10 @@ echo "== steady NACA 0012: grid, far-field and trailing-edge studies"
 ./steady_tables.sh results
 gnuplot -e "dir='results'; out='../docs/img/steady_naca0012.png'" plot_steady.gp
 echo "plots in docs/img/"
+
+echo "== oscillating flap, the paper's Fig. 6 (dual time, 128 steps per cycle, 3 cycles)"
+"$build/aeroserv" forced ../cases/naca64a006_flap_fig6.ini --set motion.steps_per_cycle=128 --output results/fig6
+./fig6_upper.sh results/fig6
+gnuplot -e "dir='results/fig6'; out='../docs/img/fig6_flap_cp.png'" plot_fig6.gp
+echo "== forced pitch, AGARD CT5 (dual time, 128 steps per cycle, 3 cycles)"
+"$build/aeroserv" forced ../cases/naca0012_ct5.ini --set motion.steps_per_cycle=128 --output results/ct5
