@@ -1,0 +1,14 @@
+#!/bin/sh
+# Build in Release and run the benchmarks; prints the figures of bench/README.md.
+set -eu
+cd "$(dirname "$0")"
+build=${1:-../build-release}
+shared=${AEROSERV_SHARED_DATA:-../../shared/data}
+cmake -S .. -B "$build" -DCMAKE_BUILD_TYPE=Release -DAEROSERV_BUILD_TESTS=OFF >/dev/null
+cmake --build "$build" -j "$(nproc)" >/dev/null
+echo "== bench/steady on SU2's NACA 0012 mesh"
+"$build/bench/steady" "$shared/mesh_NACA0012_inv.su2"
+echo "== bench/steady on the default generated mesh"
+"$build/bench/steady" NACA0012:128:32
+echo "== bench/forced on the default generated mesh"
+"$build/bench/forced" NACA0012:128:32
