@@ -13,6 +13,7 @@
 
 #include "aeroserv/aeroserv.h"
 #include "aeroserv/flow.h"
+#include "aeroserv/deform.h"
 #include "mesh/mesh_internal.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
@@ -122,6 +123,53 @@ static void test_freestream_preserved_on_moving_grid(void **state)
     print_message("2000 steps on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n", drho, du);
     assert_true(drho < 1e-12);
     assert_true(du < 1e-12);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+/* The same with the library's deformer: pitch 10 deg, plunge 0.1 b, flap 10 deg. */
+typedef struct dmotion {
+    aeroserv_deformer *d;
+    size_t n;
+    double omega;
+} dmotion;
+
+static aeroserv_status dmove(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
+{
+    (void)stage;
+    (void)f;
+    dmotion *m = user;
+    double s = sin(m->omega * t);
+    return aeroserv_deformer_step(m->d, 10 * DEG * s, 0.05 * sin(m->omega * t + 0.7), 10 * DEG * sin(m->omega * t + 1.3),
+                                  x, y, m->n);
+}
+
+static void test_freestream_preserved_with_deformer(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 0, 0);
+    aeroserv_flow *f = make_flow(m, 0.8, 0.0, 1);
+    aeroserv_deformer_params dp;
+    aeroserv_deformer_params_init(&dp);
+    dp.mesh = m;
+    aeroserv_deformer *d = NULL;
+    assert_int_equal(aeroserv_deformer_create(&dp, &d), AEROSERV_OK);
+    double dt;
+    assert_int_equal(aeroserv_flow_get_stable_dt(f, &dt), AEROSERV_OK);
+    dmotion mo = {d, m->nn, 2 * 3.14159265358979323846 / (500 * dt)};
+    /* the springs start converged at the initial flap angle; then one SOR sweep per stage */
+    assert_int_equal(aeroserv_deformer_solve_springs(d, 10 * DEG * sin(1.3), 1e-12, 100000, NULL), AEROSERV_OK);
+    for (int s = 0; s < 2000; s++) assert_int_equal(aeroserv_flow_step(f, dt, dmove, &mo), AEROSERV_OK);
+    double drho, du, ratio;
+    size_t wc;
+    max_dev(f, m->nn, 0.8, &drho, &du);
+    aeroserv_deformer_get_quality(d, &ratio, &wc);
+    print_message("2000 steps, grid moved by the deformer (10 deg, 0.1 b, 10 deg): max |rho - 1| = %.3g, "
+                  "max |u - M|, |v| = %.3g; worst cell-area ratio at the end %.3f\n",
+                  drho, du, ratio);
+    assert_true(drho < 1e-12);
+    assert_true(du < 1e-12);
+    aeroserv_deformer_destroy(d);
     aeroserv_flow_destroy(f);
     aeroserv_mesh_destroy(m);
 }
@@ -496,6 +544,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_freestream_preserved_on_moving_grid),
+        cmocka_unit_test(test_freestream_preserved_with_deformer),
         cmocka_unit_test(test_zero_motion_matches_fixed_grid),
         cmocka_unit_test(test_symmetry),
         cmocka_unit_test(test_steady_schemes),
