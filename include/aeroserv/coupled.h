@@ -47,7 +47,7 @@ typedef struct aeroserv_coupled_params {
     double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75) */
     double hinge_y;              /**< (default 0) */
     int dual_max_inner;          /**< dual: inner iterations at most (default 100) */
-    double dual_orders;          /**< dual: inner residual drop, orders (default 3) */
+    double dual_orders;          /**< dual: inner residual drop, orders (default 2) */
     aeroserv_log_fn log;         /**< optional log callback */
     void *log_user;              /**< its user pointer */
     char *error_text;            /**< optional buffer for a failed create's message */

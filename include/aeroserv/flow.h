@@ -190,7 +190,7 @@ typedef struct aeroserv_flow_dual_opts {
     size_t struct_size;      /**< set by dual_opts_init */
     int max_inner;           /**< pseudo-time iterations per physical step, at most (default 100) */
     double orders;           /**< stop the inner iterations when the unsteady density residual fell
-                                  this many orders below its value at the first one (default 3) */
+                                  this many orders below its value at the first one (default 2) */
     int scheme;              /**< inner scheme: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_RK5 */
     double cfl;              /**< pseudo-time CFL number (LU-SGS default 1000; RK5 uses the params' cfl) */
     double omega;            /**< LU-SGS relaxation (default 1) */

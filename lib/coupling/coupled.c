@@ -5,30 +5,13 @@
 #include <string.h>
 
 #include "../common/common_internal.h"
+#include "coupled_internal.h"
 #include "../flow/flow_internal.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
 
 static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
-
-struct aeroserv_coupled {
-    aeroserv__err err;
-    aeroserv_flow *flow;
-    aeroserv_structure *st;
-    aeroserv_deformer *def;
-    int scheme, n;
-    double dt;
-    double px, py, hx, hy;
-    int dual_max_inner;
-    double dual_orders;
-    double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
-    int have_prev;                         /* dual: x^{n-1} available (BDF2) */
-    double beta0, beta1;                   /* 2-DOF flap: start and end of the step */
-    long nstep;
-    aeroserv_coupled_report rep;
-    size_t nn;
-};
 
 void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
 {
@@ -39,7 +22,7 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->pivot_x = 0.4;
     p->hinge_x = 0.75;
     p->dual_max_inner = 100;
-    p->dual_orders = 3.0;
+    p->dual_orders = 2.0;
 }
 
 void aeroserv_coupled_destroy(aeroserv_coupled *c) { free(c); }

@@ -16,7 +16,7 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
     o->max_inner = 100;
-    o->orders = 3.0;
+    o->orders = 2.0;
     o->scheme = AEROSERV_STEADY_LUSGS;
     o->cfl = 1000.0;
     o->omega = 1.0;

@@ -1,0 +1,28 @@
+/* Internal layout of the coupled fluid-structure-mesh system. Never installed. */
+#ifndef AEROSERV_COUPLED_INTERNAL_H
+#define AEROSERV_COUPLED_INTERNAL_H
+
+#include <stddef.h>
+
+#include "../common/common_internal.h"
+#include "aeroserv/coupled.h"
+
+struct aeroserv_coupled {
+    aeroserv__err err;
+    aeroserv_flow *flow;
+    aeroserv_structure *st;
+    aeroserv_deformer *def;
+    int scheme, n;
+    double dt;
+    double px, py, hx, hy;
+    int dual_max_inner;
+    double dual_orders;
+    double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
+    int have_prev;                         /* dual: x^{n-1} available (BDF2) */
+    double beta0, beta1;                   /* 2-DOF flap: start and end of the step */
+    long nstep;
+    aeroserv_coupled_report rep;
+    size_t nn;
+};
+
+#endif
