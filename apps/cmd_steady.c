@@ -131,11 +131,10 @@ int cmd_steady(const app_options *o)
 
     aeroserv_flow_loads L;
     aeroserv_flow_get_loads(flow, &L);
-    const double mach = app_real(c, "flow", "mach"), gamma = app_real(c, "flow", "gamma");
-    const double cps = out_cp_star(mach, gamma);
+    const double mach = app_real(c, "flow", "mach");
+    double xu, xl, cps;
+    aeroserv_flow_get_shocks(flow, &xu, &xl, &cps);
     if (out_wall_get(flow, m, &w) != 0) goto out;
-    double xu, xl;
-    out_shocks(&w, cps, &xu, &xl);
     if (out_write_wall_cp(&w, dir, "wall_cp.csv") != 0) goto out;
 
     int vtu = 1, png = 1;

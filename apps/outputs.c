@@ -39,12 +39,6 @@ int out_write_text(const char *dir, const char *name, const char *text)
     return out_close(&o);
 }
 
-double out_cp_star(double mach, double gamma)
-{
-    double m2 = mach * mach;
-    return 2.0 / (gamma * m2) * (pow((2.0 + (gamma - 1.0) * m2) / (gamma + 1.0), gamma / (gamma - 1.0)) - 1.0);
-}
-
 int out_wall_get(const aeroserv_flow *flow, const aeroserv_mesh *mesh, out_wall *w)
 {
     memset(w, 0, sizeof *w);
@@ -86,30 +80,6 @@ void out_wall_free(out_wall *w)
 
 /* Along the sequence a -> b (step +1 or -1, indices taken modulo n), the last place
  * where cp rises through cs. */
-static double last_rise(const out_wall *w, size_t a, size_t steps, int dir, double cs)
-{
-    double xs = NAN;
-    size_t i = a;
-    for (size_t s = 0; s < steps; s++) {
-        size_t j = dir > 0 ? (i + 1) % w->n : (i + w->n - 1) % w->n;
-        double c0 = w->cp[i], c1 = w->cp[j];
-        if (c0 < cs && c1 >= cs) {
-            double t = (cs - c0) / (c1 - c0);
-            xs = w->x[i] + t * (w->x[j] - w->x[i]);
-        }
-        i = j;
-    }
-    return xs;
-}
-
-void out_shocks(const out_wall *w, double cp_star, double *x_upper, double *x_lower)
-{
-    /* upper surface: wall order 0..ile goes from the trailing edge forward, so aft is
-     * from ile down to 0; lower surface: ile..n-1 then back to 0 goes aft */
-    *x_upper = last_rise(w, w->ile, w->ile, -1, cp_star);
-    *x_lower = last_rise(w, w->ile, w->n - w->ile, +1, cp_star);
-}
-
 void out_format_x(double x, char *buf, size_t size)
 {
     if (isnan(x))

@@ -20,8 +20,6 @@ int out_close(out_file *o);
 /* Write text to dir/name atomically; 0 on success. */
 int out_write_text(const char *dir, const char *name, const char *text);
 
-/* Critical pressure coefficient (local Mach 1): 2/(g M^2) (((2+(g-1)M^2)/(g+1))^(g/(g-1)) - 1). */
-double out_cp_star(double mach, double gamma);
 
 /* Wall pressure in wall order (from the trailing edge counter-clockwise: upper surface
  * to the leading edge, then the lower surface). */
@@ -35,9 +33,6 @@ typedef struct out_wall {
 int out_wall_get(const aeroserv_flow *flow, const aeroserv_mesh *mesh, out_wall *w);
 void out_wall_free(out_wall *w);
 
-/* Shock positions x/c on the upper and lower surfaces: the aft-most point where Cp
- * rises through cp_star going aft (linear interpolation); NAN when there is none. */
-void out_shocks(const out_wall *w, double cp_star, double *x_upper, double *x_lower);
 /* "0.5123" or "none". */
 void out_format_x(double x, char *buf, size_t size);
 
