@@ -20,5 +20,6 @@
 #include "aeroserv/estimator.h"
 #include "aeroserv/controller.h"
 #include "aeroserv/identify.h"
+#include "aeroserv/checkpoint.h"
 
 #endif

@@ -1,0 +1,622 @@
+/* Checkpoint and restart of a coupled system (docs/checkpoint.md).
+ *
+ * The file is built whole in memory, in an explicit little-endian encoding (independent
+ * of the host's byte order), and written atomically. A read loads the whole file, checks
+ * magic, byte order, version, length, checksum, sections, mesh fingerprint and sizes, and
+ * only then copies the state into the handles. */
+#include "aeroserv/checkpoint.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../common/common_internal.h"
+#include "../coupling/coupled_internal.h"
+#include "../deform/deform_internal.h"
+#include "../flow/flow_internal.h"
+
+#define CKP_MAGIC "AEROSERV-CKPT"
+#define CKP_MAGIC_SIZE 16
+#define CKP_HEADER_SIZE 128
+#define CKP_SECTION_HEADER 16
+#define CKP_TRAILER 8
+#define CKP_BYTE_ORDER UINT64_C(0x0807060504030201) /* stored as the bytes 01 02 ... 08 */
+#define CKP_FNV_OFFSET UINT64_C(0xcbf29ce484222325)
+#define CKP_FNV_PRIME UINT64_C(0x00000100000001b3)
+#define CKP_STRC_VALUES 33 /* values of the structural section */
+
+/* Header offsets. */
+enum {
+    H_VERSION = 16,
+    H_HEADER_SIZE = 20,
+    H_BYTE_ORDER = 24,
+    H_FILE_SIZE = 32,
+    H_NN = 40,
+    H_NE = 48,
+    H_NWALL = 56,
+    H_NFAR = 64,
+    H_NDOF = 72,
+    H_SCHEME = 76,
+    H_FINGERPRINT = 80,
+    H_STEP = 88,
+    H_TIME = 96,
+    H_DT = 104,
+    H_USER_SIZE = 112,
+    H_NSECTIONS = 120,
+    H_RESERVED = 124
+};
+
+/* Sections of format version 1, in file order. */
+enum { S_FLOS, S_FLOW, S_FLM1, S_GRID, S_EDGE, S_WALL, S_FARF, S_DEFM, S_STRC, S_USER, S_COUNT };
+static const char SECTION_TAG[S_COUNT][5] = {"FLOS", "FLOW", "FLM1", "GRID", "EDGE",
+                                             "WALL", "FARF", "DEFM", "STRC", "USER"};
+
+/* ---- little-endian encoding --------------------------------------------- */
+
+static void put_u32(unsigned char *p, uint32_t v)
+{
+    for (int k = 0; k < 4; k++) p[k] = (unsigned char)(v >> (8 * k));
+}
+
+static void put_u64(unsigned char *p, uint64_t v)
+{
+    for (int k = 0; k < 8; k++) p[k] = (unsigned char)(v >> (8 * k));
+}
+
+static uint32_t get_u32(const unsigned char *p)
+{
+    uint32_t v = 0;
+    for (int k = 3; k >= 0; k--) v = (v << 8) | p[k];
+    return v;
+}
+
+static uint64_t get_u64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int k = 7; k >= 0; k--) v = (v << 8) | p[k];
+    return v;
+}
+
+static uint64_t bits_of(double d)
+{
+    uint64_t u;
+    memcpy(&u, &d, sizeof u);
+    return u;
+}
+
+static double double_of(uint64_t u)
+{
+    double d;
+    memcpy(&d, &u, sizeof d);
+    return d;
+}
+
+static uint64_t fnv1a(uint64_t h, const unsigned char *p, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        h ^= p[k];
+        h *= CKP_FNV_PRIME;
+    }
+    return h;
+}
+
+static uint64_t fnv1a_u64(uint64_t h, uint64_t v)
+{
+    unsigned char b[8];
+    put_u64(b, v);
+    return fnv1a(h, b, sizeof b);
+}
+
+/* FNV-1a 64 of the flow's initial grid and edge list: nn, ne (64 bit), x[0..nn), y[0..nn)
+ * (IEEE bits, 64 bit), then the 2 ne edge node indices (32 bit), all little-endian. */
+static uint64_t mesh_fingerprint(const aeroserv_flow *f)
+{
+    uint64_t h = CKP_FNV_OFFSET;
+    h = fnv1a_u64(h, (uint64_t)f->nn);
+    h = fnv1a_u64(h, (uint64_t)f->ne);
+    for (size_t i = 0; i < f->nn; i++) h = fnv1a_u64(h, bits_of(f->xi[i]));
+    for (size_t i = 0; i < f->nn; i++) h = fnv1a_u64(h, bits_of(f->yi[i]));
+    for (size_t k = 0; k < 2 * f->ne; k++) {
+        unsigned char b[4];
+        put_u32(b, (uint32_t)f->edge[k]);
+        h = fnv1a(h, b, sizeof b);
+    }
+    return h;
+}
+
+/* Sequential writer and reader over a buffer whose bounds were checked beforehand. */
+typedef struct wbuf {
+    unsigned char *p;
+} wbuf;
+
+static void w_u64(wbuf *w, uint64_t v)
+{
+    put_u64(w->p, v);
+    w->p += 8;
+}
+
+static void w_i64(wbuf *w, long long v) { w_u64(w, (uint64_t)v); }
+
+static void w_f64(wbuf *w, double d) { w_u64(w, bits_of(d)); }
+
+static void w_arr(wbuf *w, const double *a, size_t n)
+{
+    for (size_t i = 0; i < n; i++) w_f64(w, a[i]);
+}
+
+typedef struct rbuf {
+    const unsigned char *p;
+} rbuf;
+
+static uint64_t r_u64(rbuf *r)
+{
+    uint64_t v = get_u64(r->p);
+    r->p += 8;
+    return v;
+}
+
+static long long r_i64(rbuf *r) { return (long long)r_u64(r); }
+
+static double r_f64(rbuf *r) { return double_of(r_u64(r)); }
+
+static void r_arr(rbuf *r, double *a, size_t n)
+{
+    for (size_t i = 0; i < n; i++) a[i] = r_f64(r);
+}
+
+/* ---- layout -------------------------------------------------------------- */
+
+typedef struct ckp_sizes {
+    uint64_t nn, ne, nwall, nfar, ndof, user;
+} ckp_sizes;
+
+/* Expected byte length of each section for the given sizes. */
+static void section_lengths(const ckp_sizes *s, uint64_t len[S_COUNT])
+{
+    len[S_FLOS] = 8 * 7;
+    len[S_FLOW] = 8 * (uint64_t)AEROSERV__NV * s->nn;
+    len[S_FLM1] = 8 * ((uint64_t)AEROSERV__NV + 1) * s->nn;
+    len[S_GRID] = 8 * 3 * s->nn;
+    len[S_EDGE] = 8 * 5 * s->ne;
+    len[S_WALL] = 8 * 5 * s->nwall;
+    len[S_FARF] = 8 * 5 * s->nfar;
+    len[S_DEFM] = 8 * (2 * s->nn + 3);
+    len[S_STRC] = 8 * CKP_STRC_VALUES;
+    len[S_USER] = s->user;
+}
+
+/* ---- write --------------------------------------------------------------- */
+
+static void write_bnodes(wbuf *w, const aeroserv__bnodes *b, const double *prev, const double *now)
+{
+    w_arr(w, b->nx, b->n);
+    w_arr(w, b->ny, b->n);
+    w_arr(w, b->sw, b->n);
+    w_arr(w, prev, b->n);
+    w_arr(w, now, b->n);
+}
+
+static void write_section(wbuf *w, int s, const aeroserv_coupled *c, const void *user_blob, uint64_t len)
+{
+    const aeroserv_flow *f = c->flow;
+    const aeroserv_deformer *d = c->def;
+    const size_t nn = f->nn, ne = f->ne;
+    memcpy(w->p, SECTION_TAG[s], 4);
+    put_u32(w->p + 4, 0);
+    put_u64(w->p + 8, len);
+    w->p += CKP_SECTION_HEADER;
+    switch (s) {
+    case S_FLOS:
+        w_f64(w, f->time);
+        w_f64(w, f->dt_prev);
+        w_i64(w, f->moving);
+        w_f64(w, f->ref_x);
+        w_f64(w, f->ref_y);
+        w_f64(w, f->hinge_x);
+        w_f64(w, f->hinge_y);
+        break;
+    case S_FLOW:
+        for (int q = 0; q < AEROSERV__NV; q++) w_arr(w, f->w[q], nn);
+        break;
+    case S_FLM1:
+        for (int q = 0; q < AEROSERV__NV; q++) w_arr(w, f->wm1[q], nn);
+        w_arr(w, f->volm1, nn);
+        break;
+    case S_GRID:
+        w_arr(w, f->x, nn);
+        w_arr(w, f->y, nn);
+        w_arr(w, f->vol, nn);
+        break;
+    case S_EDGE:
+        w_arr(w, f->enx, ne);
+        w_arr(w, f->eny, ne);
+        w_arr(w, f->se, ne);
+        w_arr(w, f->se_prev, ne);
+        w_arr(w, f->se_now, ne);
+        break;
+    case S_WALL: write_bnodes(w, &f->wall, f->sw_prev_wall, f->sw_now_wall); break;
+    case S_FARF: write_bnodes(w, &f->far, f->sw_prev_far, f->sw_now_far); break;
+    case S_DEFM:
+        w_arr(w, d->dx, nn);
+        w_arr(w, d->dy, nn);
+        w_i64(w, d->have_quality);
+        w_f64(w, d->min_ratio);
+        w_u64(w, (uint64_t)d->worst_cell);
+        break;
+    case S_STRC:
+        w_i64(w, c->n);
+        w_arr(w, c->xs, 6);
+        w_arr(w, c->xs0, 6);
+        w_arr(w, c->xsk, 6);
+        w_arr(w, c->xsm1, 6);
+        w_i64(w, c->have_prev);
+        w_f64(w, c->beta0);
+        w_f64(w, c->beta1);
+        w_i64(w, c->nstep);
+        w_i64(w, c->rep.step);
+        w_f64(w, c->rep.time);
+        w_i64(w, c->rep.inner);
+        w_f64(w, c->rep.inner_orders);
+        break;
+    default: /* S_USER */
+        if (len) memcpy(w->p, user_blob, (size_t)len);
+        w->p += len;
+        break;
+    }
+}
+
+aeroserv_status aeroserv_checkpoint_write(const aeroserv_coupled *c, const char *path, const void *user_blob,
+                                          size_t user_size, char *error_text, size_t error_text_size)
+{
+    aeroserv__err e;
+    aeroserv__err_init(&e, c ? c->err.log : NULL, c ? c->err.log_user : NULL);
+    aeroserv_status st = AEROSERV_OK;
+    unsigned char *buf = NULL;
+    if (!c || !path) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "checkpoint: %s is NULL", !c ? "the coupled system" : "path");
+        goto done;
+    }
+    if (!user_blob && user_size > 0) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "%s: user blob NULL with %zu bytes", path, user_size);
+        goto done;
+    }
+    const aeroserv_flow *f = c->flow;
+    ckp_sizes sz = {f->nn, f->ne, f->wall.n, f->far.n, (uint64_t)c->n, user_size};
+    uint64_t len[S_COUNT];
+    section_lengths(&sz, len);
+    uint64_t total = CKP_HEADER_SIZE + CKP_TRAILER;
+    for (int s = 0; s < S_COUNT; s++) {
+        if (len[s] > SIZE_MAX - total - CKP_SECTION_HEADER) {
+            st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "%s: checkpoint too large", path);
+            goto done;
+        }
+        total += CKP_SECTION_HEADER + len[s];
+    }
+    buf = malloc((size_t)total);
+    if (!buf) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "%s: out of memory (%llu bytes)", path,
+                            (unsigned long long)total);
+        goto done;
+    }
+    memset(buf, 0, CKP_HEADER_SIZE);
+    memcpy(buf, CKP_MAGIC, sizeof CKP_MAGIC - 1);
+    put_u32(buf + H_VERSION, AEROSERV_CHECKPOINT_VERSION);
+    put_u32(buf + H_HEADER_SIZE, CKP_HEADER_SIZE);
+    put_u64(buf + H_BYTE_ORDER, CKP_BYTE_ORDER);
+    put_u64(buf + H_FILE_SIZE, total);
+    put_u64(buf + H_NN, sz.nn);
+    put_u64(buf + H_NE, sz.ne);
+    put_u64(buf + H_NWALL, sz.nwall);
+    put_u64(buf + H_NFAR, sz.nfar);
+    put_u32(buf + H_NDOF, (uint32_t)c->n);
+    put_u32(buf + H_SCHEME, (uint32_t)c->scheme);
+    put_u64(buf + H_FINGERPRINT, mesh_fingerprint(f));
+    put_u64(buf + H_STEP, (uint64_t)(long long)c->nstep);
+    put_u64(buf + H_TIME, bits_of(f->time));
+    put_u64(buf + H_DT, bits_of(c->dt));
+    put_u64(buf + H_USER_SIZE, sz.user);
+    put_u32(buf + H_NSECTIONS, S_COUNT);
+    put_u32(buf + H_RESERVED, 0);
+    wbuf w = {buf + CKP_HEADER_SIZE};
+    for (int s = 0; s < S_COUNT; s++) write_section(&w, s, c, user_blob, len[s]);
+    size_t body = (size_t)(w.p - buf);
+    if (body + CKP_TRAILER != total) { /* cannot happen: the lengths above are the layout */
+        st = aeroserv__fail(&e, AEROSERV_ERR_STATE, "%s: internal layout error (%zu bytes written, %llu planned)",
+                            path, body + CKP_TRAILER, (unsigned long long)total);
+        goto done;
+    }
+    put_u64(w.p, fnv1a(CKP_FNV_OFFSET, buf, body));
+    aeroserv__outfile o;
+    st = aeroserv__outfile_open(&e, &o, path);
+    if (st != AEROSERV_OK) goto done;
+    if (fwrite(buf, 1, (size_t)total, o.f) != (size_t)total) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+        aeroserv__outfile_abort(&o);
+        goto done;
+    }
+    st = aeroserv__outfile_commit(&e, &o);
+done:
+    free(buf);
+    aeroserv__export_error(&e, error_text, error_text_size);
+    return st;
+}
+
+/* ---- read and validate --------------------------------------------------- */
+
+typedef struct ckp_file {
+    unsigned version;
+    ckp_sizes sz;
+    int scheme;
+    uint64_t fingerprint;
+    long long step;
+    double time, dt;
+    uint64_t file_size;
+    const unsigned char *sec[S_COUNT]; /* payload of each section */
+} ckp_file;
+
+static void tag_text(const unsigned char *p, char out[5])
+{
+    for (int k = 0; k < 4; k++) out[k] = p[k] >= 0x20 && p[k] < 0x7f ? (char)p[k] : '?';
+    out[4] = '\0';
+}
+
+#define BAD(...)                                                  \
+    do {                                                          \
+        return aeroserv__fail(e, AEROSERV_ERR_PARSE, __VA_ARGS__); \
+    } while (0)
+
+/* Everything that can be checked without a system to restore into. */
+static aeroserv_status parse_file(aeroserv__err *e, const char *path, const unsigned char *b, size_t n, ckp_file *cf)
+{
+    /* the 16-byte magic, or as much of it as a short file holds */
+    if (memcmp(b, CKP_MAGIC "\0\0\0", n < CKP_MAGIC_SIZE ? n : CKP_MAGIC_SIZE) != 0)
+        BAD("%s: not a libaeroserv checkpoint (bad magic)", path);
+    if (n < CKP_HEADER_SIZE) BAD("%s: truncated: %zu bytes, a checkpoint header has %d", path, n, CKP_HEADER_SIZE);
+    uint64_t order = get_u64(b + H_BYTE_ORDER);
+    if (order != CKP_BYTE_ORDER)
+        BAD("%s: byte-order tag 0x%016llx, 0x%016llx expected: not a little-endian checkpoint", path,
+            (unsigned long long)order, (unsigned long long)CKP_BYTE_ORDER);
+    cf->version = (unsigned)get_u32(b + H_VERSION);
+    if (cf->version > AEROSERV_CHECKPOINT_VERSION)
+        BAD("%s: format version %u is newer than this library's (%d)", path, cf->version,
+            AEROSERV_CHECKPOINT_VERSION);
+    if (cf->version < 1) BAD("%s: format version %u is invalid", path, cf->version);
+    uint32_t hsize = get_u32(b + H_HEADER_SIZE);
+    if (hsize != CKP_HEADER_SIZE) BAD("%s: header size %u, %d expected", path, (unsigned)hsize, CKP_HEADER_SIZE);
+    cf->file_size = get_u64(b + H_FILE_SIZE);
+    if (cf->file_size > n) BAD("%s: truncated: %zu bytes, the header says %llu", path, n, (unsigned long long)cf->file_size);
+    if (cf->file_size < n)
+        BAD("%s: %zu bytes, the header says %llu: trailing data", path, n, (unsigned long long)cf->file_size);
+    if (n < CKP_HEADER_SIZE + CKP_TRAILER) BAD("%s: file size %zu in the header is too small", path, n);
+    uint64_t stored = get_u64(b + n - CKP_TRAILER), computed = fnv1a(CKP_FNV_OFFSET, b, n - CKP_TRAILER);
+    if (stored != computed)
+        BAD("%s: checksum mismatch (stored 0x%016llx, computed 0x%016llx): the file is damaged", path,
+            (unsigned long long)stored, (unsigned long long)computed);
+    cf->sz.nn = get_u64(b + H_NN);
+    cf->sz.ne = get_u64(b + H_NE);
+    cf->sz.nwall = get_u64(b + H_NWALL);
+    cf->sz.nfar = get_u64(b + H_NFAR);
+    cf->sz.ndof = get_u32(b + H_NDOF);
+    cf->scheme = (int)get_u32(b + H_SCHEME);
+    cf->fingerprint = get_u64(b + H_FINGERPRINT);
+    cf->step = (long long)get_u64(b + H_STEP);
+    cf->time = double_of(get_u64(b + H_TIME));
+    cf->dt = double_of(get_u64(b + H_DT));
+    cf->sz.user = get_u64(b + H_USER_SIZE);
+    const ckp_sizes *s = &cf->sz;
+    /* no count can exceed the bytes of the file: keeps the length arithmetic exact */
+    if (s->nn > n || s->ne > n || s->nwall > n || s->nfar > n || s->user > n || (s->ndof != 2 && s->ndof != 3))
+        BAD("%s: implausible sizes in the header (nodes %llu, edges %llu, wall %llu, far field %llu, n_dof %llu, "
+            "user blob %llu)",
+            path, (unsigned long long)s->nn, (unsigned long long)s->ne, (unsigned long long)s->nwall,
+            (unsigned long long)s->nfar, (unsigned long long)s->ndof, (unsigned long long)s->user);
+    uint64_t want[S_COUNT];
+    section_lengths(s, want);
+    uint32_t nsec = get_u32(b + H_NSECTIONS);
+    for (int k = 0; k < S_COUNT; k++) cf->sec[k] = NULL;
+    size_t pos = CKP_HEADER_SIZE, end = n - CKP_TRAILER;
+    for (uint32_t q = 0; q < nsec; q++) {
+        if (end - pos < CKP_SECTION_HEADER) BAD("%s: section %u of %u runs past the end", path, (unsigned)q, (unsigned)nsec);
+        char tag[5];
+        tag_text(b + pos, tag);
+        uint64_t len = get_u64(b + pos + 8);
+        int k = 0;
+        while (k < S_COUNT && memcmp(b + pos, SECTION_TAG[k], 4) != 0) k++;
+        if (k == S_COUNT) BAD("%s: unknown section '%s' at byte %zu", path, tag, pos);
+        if (cf->sec[k]) BAD("%s: section '%s' appears twice", path, tag);
+        if (len != want[k])
+            BAD("%s: section '%s' has %llu bytes, %llu expected for the sizes in the header", path, tag,
+                (unsigned long long)len, (unsigned long long)want[k]);
+        pos += CKP_SECTION_HEADER;
+        if (end - pos < len) BAD("%s: section '%s' runs past the end", path, tag);
+        cf->sec[k] = b + pos;
+        pos += (size_t)len;
+    }
+    if (pos != end) BAD("%s: %zu bytes after the last section", path, end - pos);
+    for (int k = 0; k < S_COUNT; k++)
+        if (!cf->sec[k]) BAD("%s: section '%s' missing", path, SECTION_TAG[k]);
+    if (get_u64(cf->sec[S_STRC]) != s->ndof)
+        BAD("%s: section 'STRC' holds %llu degrees of freedom, the header %llu", path,
+            (unsigned long long)get_u64(cf->sec[S_STRC]), (unsigned long long)s->ndof);
+    return AEROSERV_OK;
+}
+
+static aeroserv_status load_file(aeroserv__err *e, const char *path, unsigned char **buf, ckp_file *cf)
+{
+    char *raw = NULL;
+    size_t n = 0;
+    aeroserv_status st = aeroserv__read_file(e, path, &raw, &n);
+    if (st != AEROSERV_OK) return st;
+    st = parse_file(e, path, (const unsigned char *)raw, n, cf);
+    if (st != AEROSERV_OK) {
+        free(raw);
+        return st;
+    }
+    *buf = (unsigned char *)raw;
+    return AEROSERV_OK;
+}
+
+static void read_bnodes(rbuf *r, aeroserv__bnodes *b, double *prev, double *now)
+{
+    r_arr(r, b->nx, b->n);
+    r_arr(r, b->ny, b->n);
+    r_arr(r, b->sw, b->n);
+    r_arr(r, prev, b->n);
+    r_arr(r, now, b->n);
+}
+
+/* Copy the validated sections into the handles; cannot fail. */
+static void restore(aeroserv_coupled *c, const ckp_file *cf, void *user_blob)
+{
+    aeroserv_flow *f = c->flow;
+    aeroserv_deformer *d = c->def;
+    const size_t nn = f->nn, ne = f->ne;
+    rbuf r = {cf->sec[S_FLOS]};
+    f->time = r_f64(&r);
+    f->dt_prev = r_f64(&r);
+    f->moving = (int)r_i64(&r);
+    f->ref_x = r_f64(&r);
+    f->ref_y = r_f64(&r);
+    f->hinge_x = r_f64(&r);
+    f->hinge_y = r_f64(&r);
+    r.p = cf->sec[S_FLOW];
+    for (int q = 0; q < AEROSERV__NV; q++) r_arr(&r, f->w[q], nn);
+    r.p = cf->sec[S_FLM1];
+    for (int q = 0; q < AEROSERV__NV; q++) r_arr(&r, f->wm1[q], nn);
+    r_arr(&r, f->volm1, nn);
+    r.p = cf->sec[S_GRID];
+    r_arr(&r, f->x, nn);
+    r_arr(&r, f->y, nn);
+    r_arr(&r, f->vol, nn);
+    r.p = cf->sec[S_EDGE];
+    r_arr(&r, f->enx, ne);
+    r_arr(&r, f->eny, ne);
+    r_arr(&r, f->se, ne);
+    r_arr(&r, f->se_prev, ne);
+    r_arr(&r, f->se_now, ne);
+    r.p = cf->sec[S_WALL];
+    read_bnodes(&r, &f->wall, f->sw_prev_wall, f->sw_now_wall);
+    r.p = cf->sec[S_FARF];
+    read_bnodes(&r, &f->far, f->sw_prev_far, f->sw_now_far);
+    r.p = cf->sec[S_DEFM];
+    r_arr(&r, d->dx, nn);
+    r_arr(&r, d->dy, nn);
+    d->have_quality = (int)r_i64(&r);
+    d->min_ratio = r_f64(&r);
+    d->worst_cell = (size_t)r_u64(&r);
+    r.p = cf->sec[S_STRC];
+    (void)r_i64(&r); /* n, checked */
+    r_arr(&r, c->xs, 6);
+    r_arr(&r, c->xs0, 6);
+    r_arr(&r, c->xsk, 6);
+    r_arr(&r, c->xsm1, 6);
+    c->have_prev = (int)r_i64(&r);
+    c->beta0 = r_f64(&r);
+    c->beta1 = r_f64(&r);
+    c->nstep = (long)r_i64(&r);
+    c->rep.step = (long)r_i64(&r);
+    c->rep.time = r_f64(&r);
+    c->rep.inner = (int)r_i64(&r);
+    c->rep.inner_orders = r_f64(&r);
+    if (cf->sz.user) memcpy(user_blob, cf->sec[S_USER], (size_t)cf->sz.user);
+}
+
+aeroserv_status aeroserv_checkpoint_read(aeroserv_coupled *c, const char *path, void *user_blob, size_t user_capacity,
+                                         size_t *user_size, char *error_text, size_t error_text_size)
+{
+    aeroserv__err local, *e = &local;
+    aeroserv__err_init(e, c ? c->err.log : NULL, c ? c->err.log_user : NULL);
+    aeroserv_status st = AEROSERV_OK;
+    unsigned char *buf = NULL;
+    ckp_file cf;
+    if (!c || !path) {
+        st = aeroserv__fail(e, AEROSERV_ERR_INVALID_ARG, "checkpoint: %s is NULL", !c ? "the coupled system" : "path");
+        goto done;
+    }
+    if (!user_blob && user_capacity > 0) {
+        st = aeroserv__fail(e, AEROSERV_ERR_INVALID_ARG, "%s: user blob NULL with a capacity of %zu bytes", path,
+                            user_capacity);
+        goto done;
+    }
+    st = load_file(e, path, &buf, &cf);
+    if (st != AEROSERV_OK) goto done;
+    const aeroserv_flow *f = c->flow;
+    uint64_t fp = mesh_fingerprint(f);
+    if (cf.fingerprint != fp) {
+        st = aeroserv__fail(e, AEROSERV_ERR_PARSE, "%s: written for another mesh (fingerprint 0x%016llx, this mesh 0x%016llx)",
+                            path, (unsigned long long)cf.fingerprint, (unsigned long long)fp);
+        goto done;
+    }
+    {
+        static const char what[5][16] = {"nodes", "edges", "wall nodes", "far-field nodes", "n_dof"};
+        const uint64_t have[5] = {cf.sz.nn, cf.sz.ne, cf.sz.nwall, cf.sz.nfar, cf.sz.ndof};
+        const uint64_t mine[5] = {f->nn, f->ne, f->wall.n, f->far.n, (uint64_t)c->n};
+        for (int k = 0; k < 5; k++) {
+            if (have[k] != mine[k]) {
+                st = aeroserv__fail(e, AEROSERV_ERR_PARSE, "%s: sizes do not match this system: %s %llu, this system %llu",
+                                    path, what[k], (unsigned long long)have[k], (unsigned long long)mine[k]);
+                goto done;
+            }
+        }
+    }
+    if (user_size) *user_size = (size_t)cf.sz.user;
+    if (cf.sz.user > user_capacity) {
+        st = aeroserv__fail(e, AEROSERV_ERR_SIZE_MISMATCH, "%s: the user blob has %llu bytes, the buffer %zu", path,
+                            (unsigned long long)cf.sz.user, user_capacity);
+        goto done;
+    }
+    restore(c, &cf, user_blob);
+done:
+    free(buf);
+    if (st != AEROSERV_OK && c) {
+        c->err.status = e->status;
+        memcpy(c->err.text, e->text, sizeof c->err.text);
+    }
+    aeroserv__export_error(e, error_text, error_text_size);
+    return st;
+}
+
+aeroserv_status aeroserv_checkpoint_get_info(const char *path, aeroserv_checkpoint_info *info, char *error_text,
+                                             size_t error_text_size)
+{
+    aeroserv__err e;
+    aeroserv__err_init(&e, NULL, NULL);
+    aeroserv_status st;
+    unsigned char *buf = NULL;
+    ckp_file cf;
+    const size_t min_size = offsetof(aeroserv_checkpoint_info, file_size) + sizeof(size_t);
+    if (!path || !info) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "checkpoint: %s is NULL", !path ? "path" : "info");
+        goto done;
+    }
+    if (info->struct_size < min_size) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "%s: info.struct_size = %zu: at least %zu needed", path,
+                            info->struct_size, min_size);
+        goto done;
+    }
+    st = load_file(&e, path, &buf, &cf);
+    if (st != AEROSERV_OK) goto done;
+    aeroserv_checkpoint_info out;
+    memset(&out, 0, sizeof out);
+    out.version = cf.version;
+    out.step = (long)cf.step;
+    out.time = cf.time;
+    out.dt = cf.dt;
+    out.scheme = cf.scheme;
+    out.n_dof = (int)cf.sz.ndof;
+    out.n_nodes = (size_t)cf.sz.nn;
+    out.n_edges = (size_t)cf.sz.ne;
+    out.n_wall = (size_t)cf.sz.nwall;
+    out.n_far = (size_t)cf.sz.nfar;
+    out.mesh_fingerprint = cf.fingerprint;
+    out.user_size = (size_t)cf.sz.user;
+    out.file_size = (size_t)cf.file_size;
+    size_t keep = info->struct_size < sizeof out ? info->struct_size : sizeof out;
+    out.struct_size = info->struct_size;
+    memcpy(info, &out, keep);
+done:
+    free(buf);
+    aeroserv__export_error(&e, error_text, error_text_size);
+    return st;
+}

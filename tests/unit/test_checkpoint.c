@@ -1,0 +1,555 @@
+/* Unit tests of lib/io/checkpoint.c: a run restarted from a checkpoint continues bit for
+ * bit (explicit and dual time, 2 and 3 degrees of freedom); damaged, truncated, foreign
+ * and newer files are refused with their status and message and leave the state alone. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <dirent.h>
+#include <unistd.h>
+
+#include "aeroserv/aeroserv.h"
+#include "aeroserv/checkpoint.h"
+
+#define PI 3.14159265358979323846
+#define N_STEPS 12
+#define CKP_STEP 6
+
+typedef struct rig {
+    aeroserv_airfoil *af;
+    aeroserv_mesh *m;
+    aeroserv_flow *f;
+    aeroserv_structure *s;
+    aeroserv_deformer *d;
+    aeroserv_coupled *c;
+    double wa, dt;
+    size_t nn;
+    int ndof;
+} rig;
+
+/* What the application keeps in the user blob. */
+typedef struct app_blob {
+    long counter;
+    double last_flap;
+    unsigned char tag[8];
+} app_blob;
+
+/* A coarse NACA 0012 system at M 0.5. dt <= 0: explicit dt from the stable step of the
+ * (steady) flow, dual dt from period / 40. steady = 0 leaves the flow at free stream (the
+ * restart side: everything is overwritten by the checkpoint, which this checks too). */
+static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, double dt)
+{
+    memset(r, 0, sizeof *r);
+    r->ndof = ndof;
+    aeroserv_airfoil_params ap;
+    aeroserv_airfoil_params_init(&ap);
+    ap.name = "NACA0012";
+    assert_int_equal(aeroserv_airfoil_create(&ap, &r->af), AEROSERV_OK);
+    aeroserv_mesh_gen_params gp;
+    aeroserv_mesh_gen_params_init(&gp);
+    gp.airfoil = r->af;
+    gp.n_surface = n_surface;
+    gp.n_layers = 12;
+    gp.first_height = 0.01;
+    assert_int_equal(aeroserv_mesh_create_generated(&gp, &r->m), AEROSERV_OK);
+    aeroserv_mesh_counts mc;
+    assert_int_equal(aeroserv_mesh_get_counts(r->m, &mc), AEROSERV_OK);
+    r->nn = mc.n_nodes;
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = r->m;
+    fp.mach = 0.5;
+    fp.moment_x = 0.4;
+    assert_int_equal(aeroserv_flow_create(&fp, &r->f), AEROSERV_OK);
+    if (steady) {
+        aeroserv_flow_steady_opts so;
+        aeroserv_flow_steady_opts_init(&so);
+        so.orders = 5;
+        so.max_iter = 2000;
+        aeroserv_status st = aeroserv_flow_solve_steady(r->f, &so, NULL);
+        assert_true(st == AEROSERV_OK || st == AEROSERV_ERR_NOT_CONVERGED);
+    }
+    aeroserv_structure_params sp;
+    aeroserv_structure_params_init(&sp);
+    sp.n_dof = ndof;
+    sp.mach = 0.5;
+    sp.u_reduced = 3.0;
+    assert_int_equal(aeroserv_structure_create(&sp, &r->s), AEROSERV_OK);
+    aeroserv_deformer_params dp;
+    aeroserv_deformer_params_init(&dp);
+    dp.mesh = r->m;
+    dp.pivot_x = 0.4;
+    assert_int_equal(aeroserv_deformer_create(&dp, &r->d), AEROSERV_OK);
+    r->wa = aeroserv_structure_get_omega_alpha(r->s);
+    if (dt > 0)
+        r->dt = dt;
+    else if (scheme == AEROSERV_COUPLED_DUAL)
+        r->dt = 2 * PI / r->wa / 40;
+    else
+        assert_int_equal(aeroserv_flow_get_stable_dt(r->f, &r->dt), AEROSERV_OK);
+    aeroserv_coupled_params cp;
+    aeroserv_coupled_params_init(&cp);
+    cp.flow = r->f;
+    cp.structure = r->s;
+    cp.deformer = r->d;
+    cp.scheme = scheme;
+    cp.dt = r->dt;
+    cp.pivot_x = 0.4;
+    cp.dual_max_inner = 20;
+    assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
+}
+
+static void rig_free(rig *r)
+{
+    aeroserv_coupled_destroy(r->c);
+    aeroserv_deformer_destroy(r->d);
+    aeroserv_structure_destroy(r->s);
+    aeroserv_flow_destroy(r->f);
+    aeroserv_mesh_destroy(r->m);
+    aeroserv_airfoil_destroy(r->af);
+}
+
+/* Plunge-velocity impulse (and a flap-velocity one with 3 DOF). */
+static void kick(rig *r)
+{
+    double dq[3] = {-0.02 * r->wa / 0.5, 0, r->ndof == 3 ? 0.05 * r->wa : 0};
+    assert_int_equal(aeroserv_coupled_add_velocity(r->c, dq), AEROSERV_OK);
+}
+
+/* Step k (1-based) of the application: a 2-DOF run also commands the flap. */
+static void app_step(rig *r, app_blob *b)
+{
+    b->counter++;
+    if (r->ndof == 2) {
+        b->last_flap = 0.01 * sin(0.7 * (double)b->counter);
+        assert_int_equal(aeroserv_coupled_set_flap(r->c, b->last_flap), AEROSERV_OK);
+    }
+    aeroserv_status st = aeroserv_coupled_step(r->c);
+    if (st != AEROSERV_OK) print_error("step %ld: %s\n", b->counter, aeroserv_coupled_last_error(r->c));
+    assert_int_equal(st, AEROSERV_OK);
+}
+
+/* Everything observable at the end of a run. */
+typedef struct snapshot {
+    double *w; /* 4 nn */
+    double *x; /* 2 nn */
+    double q[3], qd[3], flap;
+    aeroserv_coupled_report rep;
+    aeroserv_flow_loads loads;
+} snapshot;
+
+static void snap_take(const rig *r, snapshot *s)
+{
+    memset(s, 0, sizeof *s);
+    s->w = calloc(4 * r->nn, sizeof(double));
+    s->x = calloc(2 * r->nn, sizeof(double));
+    assert_non_null(s->w);
+    assert_non_null(s->x);
+    size_t n = r->nn;
+    assert_int_equal(aeroserv_flow_get_state(r->f, s->w, s->w + n, s->w + 2 * n, s->w + 3 * n, n), AEROSERV_OK);
+    assert_int_equal(aeroserv_flow_get_grid(r->f, s->x, s->x + n, n), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_get_state(r->c, s->q, s->qd), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_get_flap(r->c, &s->flap), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_get_report(r->c, &s->rep), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_get_loads(r->c, &s->loads), AEROSERV_OK);
+}
+
+static void snap_free(snapshot *s)
+{
+    free(s->w);
+    free(s->x);
+}
+
+static int snap_same(const snapshot *a, const snapshot *b, size_t nn)
+{
+    return memcmp(a->w, b->w, 4 * nn * sizeof(double)) == 0 && memcmp(a->x, b->x, 2 * nn * sizeof(double)) == 0 &&
+           memcmp(a->q, b->q, sizeof a->q) == 0 && memcmp(a->qd, b->qd, sizeof a->qd) == 0 &&
+           memcmp(&a->flap, &b->flap, sizeof a->flap) == 0 && a->rep.step == b->rep.step &&
+           memcmp(&a->rep.time, &b->rep.time, sizeof(double)) == 0 && a->rep.inner == b->rep.inner &&
+           memcmp(&a->loads, &b->loads, sizeof a->loads) == 0;
+}
+
+/* ---- files ---------------------------------------------------------------- */
+
+typedef struct tmpdir {
+    char path[64];
+} tmpdir;
+
+static void dir_make(tmpdir *d)
+{
+    snprintf(d->path, sizeof d->path, "/tmp/test_checkpoint.XXXXXX");
+    assert_non_null(mkdtemp(d->path));
+}
+
+static void dir_file(const tmpdir *d, const char *name, char *out, size_t n)
+{
+    snprintf(out, n, "%s/%s", d->path, name);
+}
+
+/* Remove the directory and its files; return how many files it held. */
+static int dir_remove(tmpdir *d)
+{
+    DIR *dp = opendir(d->path);
+    assert_non_null(dp);
+    struct dirent *de;
+    int n = 0;
+    char p[512];
+    while ((de = readdir(dp)) != NULL) {
+        if (strcmp(de->d_name, ".") == 0 || strcmp(de->d_name, "..") == 0) continue;
+        snprintf(p, sizeof p, "%s/%s", d->path, de->d_name);
+        remove(p);
+        n++;
+    }
+    closedir(dp);
+    rmdir(d->path);
+    return n;
+}
+
+static unsigned char *slurp(const char *path, size_t *n)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    fseek(fp, 0, SEEK_END);
+    long len = ftell(fp);
+    assert_true(len > 0);
+    fseek(fp, 0, SEEK_SET);
+    unsigned char *b = malloc((size_t)len);
+    assert_non_null(b);
+    assert_int_equal(fread(b, 1, (size_t)len, fp), (size_t)len);
+    fclose(fp);
+    *n = (size_t)len;
+    return b;
+}
+
+static void spit(const char *path, const unsigned char *b, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(b, 1, n, fp), n);
+    assert_int_equal(fclose(fp), 0);
+}
+
+static uint64_t fnv1a(const unsigned char *p, size_t n)
+{
+    uint64_t h = UINT64_C(0xcbf29ce484222325);
+    for (size_t k = 0; k < n; k++) {
+        h ^= p[k];
+        h *= UINT64_C(0x100000001b3);
+    }
+    return h;
+}
+
+static uint64_t le64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int k = 7; k >= 0; k--) v = (v << 8) | p[k];
+    return v;
+}
+
+/* ---- bit-for-bit restart --------------------------------------------------- */
+
+static void restart_case(int scheme, int ndof)
+{
+    tmpdir dir;
+    dir_make(&dir);
+    char path[128];
+    dir_file(&dir, "checkpoint.bin", path, sizeof path);
+
+    /* reference: 12 steps, checkpoint after step 6 */
+    rig a;
+    rig_make(&a, scheme, ndof, 48, 1, 0);
+    kick(&a);
+    app_blob blob;
+    memset(&blob, 0, sizeof blob);
+    memcpy(blob.tag, "APPSTATE", 8);
+    char err[AEROSERV_ERROR_TEXT_MAX];
+    for (int k = 1; k <= N_STEPS; k++) {
+        app_step(&a, &blob);
+        if (k == CKP_STEP) {
+            err[0] = '\0';
+            aeroserv_status st = aeroserv_checkpoint_write(a.c, path, &blob, sizeof blob, err, sizeof err);
+            if (st != AEROSERV_OK) print_error("%s\n", err);
+            assert_int_equal(st, AEROSERV_OK);
+        }
+    }
+    snapshot ref;
+    snap_take(&a, &ref);
+
+    aeroserv_checkpoint_info info;
+    memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    assert_int_equal(aeroserv_checkpoint_get_info(path, &info, err, sizeof err), AEROSERV_OK);
+    assert_int_equal(info.version, AEROSERV_CHECKPOINT_VERSION);
+    assert_int_equal(info.step, CKP_STEP);
+    assert_int_equal(info.scheme, scheme);
+    assert_int_equal(info.n_dof, ndof);
+    assert_int_equal(info.n_nodes, a.nn);
+    assert_int_equal(info.user_size, sizeof blob);
+    assert_true(info.dt == a.dt);
+    assert_true(info.time > 0);
+    rig_free(&a);
+
+    /* restart: a fresh system (flow left at free stream) with the dt of the file */
+    rig b;
+    rig_make(&b, scheme, ndof, 48, 0, info.dt);
+    app_blob got;
+    memset(&got, 0, sizeof got);
+    size_t got_size = 0;
+    aeroserv_status st = aeroserv_checkpoint_read(b.c, path, &got, sizeof got, &got_size, err, sizeof err);
+    if (st != AEROSERV_OK) print_error("%s\n", err);
+    assert_int_equal(st, AEROSERV_OK);
+    assert_int_equal(got_size, sizeof got);
+    assert_int_equal(got.counter, CKP_STEP);
+    assert_memory_equal(got.tag, "APPSTATE", 8);
+    aeroserv_coupled_report rep;
+    aeroserv_coupled_get_report(b.c, &rep);
+    assert_int_equal(rep.step, CKP_STEP);
+    assert_true(rep.time == info.time);
+    while (got.counter < N_STEPS) app_step(&b, &got);
+    snapshot again;
+    snap_take(&b, &again);
+    print_message("%s %d-DOF: %zu nodes, dt %.6g, restart at step %d -> step %ld: h/b %.9g, alpha %.9g, "
+                  "beta %.9g: %s\n",
+                  scheme == AEROSERV_COUPLED_DUAL ? "dual" : "explicit", ndof, b.nn, b.dt, CKP_STEP, again.rep.step,
+                  again.q[0], again.q[1], again.flap,
+                  snap_same(&ref, &again, b.nn) ? "identical bit for bit" : "DIFFERENT");
+    assert_true(ref.rep.step == N_STEPS && again.rep.step == N_STEPS);
+    assert_memory_equal(ref.w, again.w, 4 * b.nn * sizeof(double));
+    assert_memory_equal(ref.x, again.x, 2 * b.nn * sizeof(double));
+    assert_memory_equal(ref.q, again.q, sizeof ref.q);
+    assert_memory_equal(ref.qd, again.qd, sizeof ref.qd);
+    assert_true(snap_same(&ref, &again, b.nn));
+    /* the motion was not trivial */
+    assert_true(fabs(ref.q[0]) > 1e-6);
+    snap_free(&ref);
+    snap_free(&again);
+    rig_free(&b);
+    assert_int_equal(dir_remove(&dir), 1); /* no temporary left behind */
+}
+
+static void test_restart_explicit_2dof(void **state)
+{
+    (void)state;
+    restart_case(AEROSERV_COUPLED_EXPLICIT, 2);
+}
+
+static void test_restart_dual_2dof(void **state)
+{
+    (void)state;
+    restart_case(AEROSERV_COUPLED_DUAL, 2);
+}
+
+static void test_restart_dual_3dof(void **state)
+{
+    (void)state;
+    restart_case(AEROSERV_COUPLED_DUAL, 3);
+}
+
+static void test_restart_explicit_3dof(void **state)
+{
+    (void)state;
+    restart_case(AEROSERV_COUPLED_EXPLICIT, 3);
+}
+
+/* ---- refusals --------------------------------------------------------------- */
+
+typedef struct refusal_ctx {
+    rig *r;
+    const char *snap_path;  /* a checkpoint of the state that must not change */
+    const char *again_path; /* scratch for its comparison */
+    app_blob blob;
+} refusal_ctx;
+
+/* The state written again equals the snapshot byte for byte. */
+static void assert_unchanged(const refusal_ctx *x)
+{
+    assert_int_equal(aeroserv_checkpoint_write(x->r->c, x->again_path, &x->blob, sizeof x->blob, NULL, 0), AEROSERV_OK);
+    size_t na, nb;
+    unsigned char *a = slurp(x->snap_path, &na), *b = slurp(x->again_path, &nb);
+    assert_int_equal(na, nb);
+    assert_memory_equal(a, b, na);
+    free(a);
+    free(b);
+}
+
+/* A read of `path` fails with `want` and exactly the message `msg`. */
+static void assert_refused(const refusal_ctx *x, const char *path, aeroserv_status want, const char *msg)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    app_blob got;
+    memset(&got, 0x5a, sizeof got);
+    app_blob untouched = got;
+    aeroserv_status st = aeroserv_checkpoint_read(x->r->c, path, &got, sizeof got, NULL, err, sizeof err);
+    print_message("refused (%s): %s\n", aeroserv_status_name(st), err);
+    assert_int_equal(st, want);
+    assert_string_equal(err, msg);
+    assert_string_equal(aeroserv_coupled_last_error(x->r->c), msg);
+    assert_memory_equal(&got, &untouched, sizeof got);
+    assert_unchanged(x);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    tmpdir dir;
+    dir_make(&dir);
+    char good[128], snap[128], again[128], bad[128], other[128], three[128], missing[128];
+    dir_file(&dir, "checkpoint.bin", good, sizeof good);
+    dir_file(&dir, "snapshot.bin", snap, sizeof snap);
+    dir_file(&dir, "again.bin", again, sizeof again);
+    dir_file(&dir, "bad.bin", bad, sizeof bad);
+    dir_file(&dir, "other.bin", other, sizeof other);
+    dir_file(&dir, "three.bin", three, sizeof three);
+    dir_file(&dir, "missing.bin", missing, sizeof missing);
+
+    rig r;
+    rig_make(&r, AEROSERV_COUPLED_EXPLICIT, 2, 48, 0, 0);
+    kick(&r);
+    refusal_ctx x = {&r, snap, again, {0, 0, {0}}};
+    memcpy(x.blob.tag, "REFUSALS", 8);
+    for (int k = 0; k < 3; k++) app_step(&r, &x.blob);
+    char err[AEROSERV_ERROR_TEXT_MAX], msg[AEROSERV_ERROR_TEXT_MAX];
+    assert_int_equal(aeroserv_checkpoint_write(r.c, good, &x.blob, sizeof x.blob, err, sizeof err), AEROSERV_OK);
+    /* overwrite an existing file; then move on so that a restore would be visible */
+    assert_int_equal(aeroserv_checkpoint_write(r.c, good, &x.blob, sizeof x.blob, err, sizeof err), AEROSERV_OK);
+    for (int k = 0; k < 2; k++) app_step(&r, &x.blob);
+    assert_int_equal(aeroserv_checkpoint_write(r.c, snap, &x.blob, sizeof x.blob, err, sizeof err), AEROSERV_OK);
+
+    size_t n;
+    unsigned char *img = slurp(good, &n);
+    unsigned char *mod = malloc(n);
+    assert_non_null(mod);
+
+    /* missing file */
+    snprintf(msg, sizeof msg, "%s: cannot open: No such file or directory", missing);
+    assert_refused(&x, missing, AEROSERV_ERR_IO, msg);
+
+    /* bad magic */
+    memcpy(mod, img, n);
+    mod[0] = 'X';
+    spit(bad, mod, n);
+    snprintf(msg, sizeof msg, "%s: not a libaeroserv checkpoint (bad magic)", bad);
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+
+    /* newer version (little-endian 32 bit at byte 16) */
+    memcpy(mod, img, n);
+    mod[16] = 2;
+    spit(bad, mod, n);
+    snprintf(msg, sizeof msg, "%s: format version 2 is newer than this library's (1)", bad);
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+
+    /* truncated inside the header, then inside the data */
+    spit(bad, img, 50);
+    snprintf(msg, sizeof msg, "%s: truncated: 50 bytes, a checkpoint header has 128", bad);
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+    spit(bad, img, n - 1000);
+    snprintf(msg, sizeof msg, "%s: truncated: %zu bytes, the header says %zu", bad, n - 1000, n);
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+
+    /* one byte flipped in the flow state */
+    memcpy(mod, img, n);
+    mod[n / 2] ^= 0x10;
+    spit(bad, mod, n);
+    snprintf(msg, sizeof msg, "%s: checksum mismatch (stored 0x%016llx, computed 0x%016llx): the file is damaged", bad,
+             (unsigned long long)le64(mod + n - 8), (unsigned long long)fnv1a(mod, n - 8));
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+
+    /* a flipped byte in the stored checksum itself */
+    memcpy(mod, img, n);
+    mod[n - 3] ^= 0x01;
+    spit(bad, mod, n);
+    snprintf(msg, sizeof msg, "%s: checksum mismatch (stored 0x%016llx, computed 0x%016llx): the file is damaged", bad,
+             (unsigned long long)le64(mod + n - 8), (unsigned long long)fnv1a(mod, n - 8));
+    assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+
+    /* another mesh (n_surface 40) */
+    aeroserv_checkpoint_info ia, ib;
+    ia.struct_size = ib.struct_size = sizeof ia;
+    {
+        rig o;
+        rig_make(&o, AEROSERV_COUPLED_EXPLICIT, 2, 40, 0, r.dt);
+        assert_int_equal(aeroserv_checkpoint_write(o.c, other, &x.blob, sizeof x.blob, err, sizeof err), AEROSERV_OK);
+        rig_free(&o);
+    }
+    assert_int_equal(aeroserv_checkpoint_get_info(good, &ia, err, sizeof err), AEROSERV_OK);
+    assert_int_equal(aeroserv_checkpoint_get_info(other, &ib, err, sizeof err), AEROSERV_OK);
+    assert_true(ia.mesh_fingerprint != ib.mesh_fingerprint);
+    assert_true(ia.n_nodes != ib.n_nodes);
+    snprintf(msg, sizeof msg, "%s: written for another mesh (fingerprint 0x%016llx, this mesh 0x%016llx)", other,
+             (unsigned long long)ib.mesh_fingerprint, (unsigned long long)ia.mesh_fingerprint);
+    assert_refused(&x, other, AEROSERV_ERR_PARSE, msg);
+
+    /* the same mesh with 3 degrees of freedom */
+    {
+        rig t;
+        rig_make(&t, AEROSERV_COUPLED_EXPLICIT, 3, 48, 0, r.dt);
+        assert_int_equal(aeroserv_checkpoint_write(t.c, three, &x.blob, sizeof x.blob, err, sizeof err), AEROSERV_OK);
+        rig_free(&t);
+    }
+    snprintf(msg, sizeof msg, "%s: sizes do not match this system: n_dof 3, this system 2", three);
+    assert_refused(&x, three, AEROSERV_ERR_PARSE, msg);
+
+    /* a user buffer too small: nothing restored, the size is told */
+    {
+        unsigned char small[4];
+        size_t need = 0;
+        assert_int_equal(aeroserv_checkpoint_read(r.c, good, small, sizeof small, &need, err, sizeof err),
+                         AEROSERV_ERR_SIZE_MISMATCH);
+        snprintf(msg, sizeof msg, "%s: the user blob has %zu bytes, the buffer 4", good, sizeof x.blob);
+        assert_string_equal(err, msg);
+        assert_int_equal(need, sizeof x.blob);
+        assert_unchanged(&x);
+    }
+
+    /* get_info refuses the same files */
+    spit(bad, img, n - 1000);
+    assert_int_equal(aeroserv_checkpoint_get_info(bad, &ib, err, sizeof err), AEROSERV_ERR_PARSE);
+    snprintf(msg, sizeof msg, "%s: truncated: %zu bytes, the header says %zu", bad, n - 1000, n);
+    assert_string_equal(err, msg);
+
+    /* arguments; a directory that does not exist */
+    assert_int_equal(aeroserv_checkpoint_read(NULL, good, NULL, 0, NULL, NULL, 0), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_checkpoint_read(r.c, good, NULL, 8, NULL, NULL, 0), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_checkpoint_write(r.c, good, NULL, 8, NULL, 0), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_checkpoint_write(NULL, good, NULL, 0, NULL, 0), AEROSERV_ERR_INVALID_ARG);
+    ib.struct_size = 8;
+    assert_int_equal(aeroserv_checkpoint_get_info(good, &ib, NULL, 0), AEROSERV_ERR_INVALID_ARG);
+    char nodir[160];
+    dir_file(&dir, "no/such/dir/c.bin", nodir, sizeof nodir);
+    assert_int_equal(aeroserv_checkpoint_write(r.c, nodir, NULL, 0, err, sizeof err), AEROSERV_ERR_IO);
+    snprintf(msg, sizeof msg, "%s: cannot write: No such file or directory", nodir);
+    assert_string_equal(err, msg);
+
+    /* the good file still restores (and the state goes back to step 3) */
+    app_blob got;
+    size_t got_size = 0;
+    assert_int_equal(aeroserv_checkpoint_read(r.c, good, &got, sizeof got, &got_size, err, sizeof err), AEROSERV_OK);
+    assert_int_equal(got.counter, 3);
+    aeroserv_coupled_report rep;
+    aeroserv_coupled_get_report(r.c, &rep);
+    assert_int_equal(rep.step, 3);
+
+    free(img);
+    free(mod);
+    rig_free(&r);
+    /* good, snapshot, again, bad, other, three: no temporaries */
+    assert_int_equal(dir_remove(&dir), 6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_restart_explicit_2dof),
+        cmocka_unit_test(test_restart_dual_2dof),
+        cmocka_unit_test(test_restart_dual_3dof),
+        cmocka_unit_test(test_restart_explicit_3dof),
+        cmocka_unit_test(test_refusals),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
