@@ -17,6 +17,15 @@ static void usage(FILE *f)
             "             3 not converged, 1 error\n"
             "  forced     prescribed pitch/plunge/flap motion ([motion], [deform]); write\n"
             "             forced_history.csv, snapshots, cl_alpha.png, cm_alpha.png, history.png\n"
+            "  openloop   free response of the typical section ([structure], [openloop]); write\n"
+            "             openloop_history.csv, history.png, summary.txt (response class)\n"
+            "  flutter    flutter boundary by bisection in U per Mach number ([flutter]); write\n"
+            "             flutter_results.csv, flutter_runs.csv (resumable), flutter_boundary.png\n"
+            "  linflutter Theodorsen flutter speed of [structure] (k and p-k); write linflutter.txt,\n"
+            "             linflutter_vg.csv, linflutter_vg.png\n"
+            "  closedloop adaptive flutter suppression ([structure], [control]), and the open loop\n"
+            "             with the same disturbance; write closedloop_samples.csv,\n"
+            "             closedloop_steps.csv, comparison.png, summary.txt\n"
             "  case       --doc [FILE]: write the case-file reference (Markdown);\n"
             "             --write FILE: write the case (defaults + file + --set) as INI\n"
             "  version    print the library version\n"
@@ -81,8 +90,12 @@ int main(int argc, char **argv)
     o.argv = rest;
     if (strcmp(o.command, "mesh") == 0) return cmd_mesh(&o);
     if (strcmp(o.command, "case") == 0) return cmd_case(&o);
+    if (strcmp(o.command, "closedloop") == 0) return cmd_closedloop(&o);
     if (strcmp(o.command, "steady") == 0) return cmd_steady(&o);
     if (strcmp(o.command, "forced") == 0) return cmd_forced(&o);
+    if (strcmp(o.command, "openloop") == 0) return cmd_openloop(&o);
+    if (strcmp(o.command, "flutter") == 0) return cmd_flutter(&o);
+    if (strcmp(o.command, "linflutter") == 0) return cmd_linflutter(&o);
     if (strcmp(o.command, "version") == 0 || strcmp(o.command, "--version") == 0) {
         printf("aeroserv %s\n", aeroserv_version_string());
         return 0;

@@ -83,7 +83,11 @@ int app_run_steady(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const
 
 int cmd_mesh(const app_options *o);
 int cmd_case(const app_options *o);
+int cmd_closedloop(const app_options *o);
 int cmd_steady(const app_options *o);
 int cmd_forced(const app_options *o);
+int cmd_openloop(const app_options *o);
+int cmd_flutter(const app_options *o);
+int cmd_linflutter(const app_options *o);
 
 #endif

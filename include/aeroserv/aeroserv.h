@@ -21,5 +21,6 @@
 #include "aeroserv/controller.h"
 #include "aeroserv/identify.h"
 #include "aeroserv/checkpoint.h"
+#include "aeroserv/adaptive.h"
 
 #endif

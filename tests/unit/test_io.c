@@ -506,9 +506,9 @@ static void test_unknown_key_and_section(void **state)
     expect_fail("; x\n[meshh]\n", AEROSERV_ERR_UNKNOWN_KEY,
                 "case.ini:2: [meshh]: unknown section (did you mean [mesh]?)");
     expect_fail("[solver]\ncfl = 2\n", AEROSERV_ERR_UNKNOWN_KEY,
-                "case.ini:1: [solver]: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform)");
+                "case.ini:1: [solver]: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform, structure, openloop, flutter, control)");
     expect_fail("[]\n", AEROSERV_ERR_UNKNOWN_KEY,
-                "case.ini:1: []: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform)");
+                "case.ini:1: []: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform, structure, openloop, flutter, control)");
     expect_fail("n_surface = 64\n", AEROSERV_ERR_UNKNOWN_KEY,
                 "case.ini:1: n_surface = 64: key before any [section]");
     expect_fail("[Mesh]\n", AEROSERV_ERR_UNKNOWN_KEY,
@@ -673,7 +673,7 @@ static void test_log_and_error_text(void **state)
     assert_string_equal(small, "a.ini:2: [mesh]"); /* truncated to the buffer */
     /* a NULL name reads "<string>" */
     assert_int_equal(aeroserv_case_create_from_string(&p, "[x]\n", NULL, &c), AEROSERV_ERR_UNKNOWN_KEY);
-    assert_string_equal(seen.text, "<string>:1: [x]: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform)");
+    assert_string_equal(seen.text, "<string>:1: [x]: unknown section (sections: case, airfoil, mesh, output, flow, steady, motion, deform, structure, openloop, flutter, control)");
 }
 
 /* ---- output ------------------------------------------------------------------- */

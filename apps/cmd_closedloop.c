@@ -1,0 +1,662 @@
+/* aeroserv closedloop: adaptive flutter suppression of the 2-DOF section of [structure],
+ * the flap driven by the actuator ([control]; docs/closed-loop.md), and the same
+ * disturbance in open loop for comparison. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aeroserv/adaptive.h"
+#include "app.h"
+#include "outputs.h"
+#include "progress.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+/* What the case says, read once. */
+typedef struct cl_cfg {
+    aeroserv_structure_params sp;
+    double mach, omega_a, period;  /* pitch period 2 pi/omega_alpha, flow time */
+    double x_ea, x_hinge;          /* chords */
+    double te;                     /* sampling time, flow time */
+    double dt;                     /* flow step */
+    double dt_stable;              /* explicit stable step of the steady flow */
+    long nps, samples;
+    int dual, max_inner;
+    double orders;
+    int compare;
+    aeroserv_adaptive_params ap;   /* without the handles */
+    const aeroserv_mesh *mesh;
+    const double *w0;              /* steady state, 4 n */
+    size_t n;
+} cl_cfg;
+
+/* What a run produced. */
+typedef struct cl_result {
+    aeroserv_adaptive_sample *s;
+    aeroserv_adaptive_step_record *w;
+    long ns, nw;
+    aeroserv_status status;
+    char msg[2048];
+    long inner_total;
+    double wall_s;
+} cl_result;
+
+typedef struct log_ctx {
+    progress *prog;
+} log_ctx;
+
+static void log_cb(void *user, aeroserv_log_level level, const char *msg)
+{
+    log_ctx *l = user;
+    if (level != AEROSERV_LOG_WARNING) return; /* failures are reported by the caller */
+    progress_clear(l->prog);
+    app_error("warning: %s", msg);
+}
+
+static const app_key_map control_keys[] = {
+    {"random_amplitude = ", "control", "learning_amplitude"},
+    {"beta_max = ", "control", "beta_max"},
+    {"r_u = ", "control", "r_u"},
+    {"n_modes = ", "control", "modes"},
+    {"lambda = ", "control", "lambda"},
+    {"t_e = ", "control", "t_e"},
+    {"cutoff = ", "control", "cutoff_fraction"},
+    {"filter_order = ", "control", "filter_order"},
+    {"rate_max = ", "control", "rate_deg"},
+    {"tau = ", "control", "tau"},
+    {"sensor_x = ", "control", "sensor_x"},
+};
+
+static const app_key_map structure_keys[] = {
+    {"mu = ", "structure", "mu"},
+    {"u_reduced = ", "structure", "u_reduced"},
+    {"mach = ", "flow", "mach"},
+    {"omega_h_ratio = ", "structure", "omega_h_ratio"},
+    {"r_alpha2", "structure", "r_alpha2"},
+    {"mass matrix", "structure", "r_alpha2"},
+    {"eta = ", "structure", "eta"},
+    {"zeta", "structure", "zeta_alpha"},
+    {"a = ", "structure", "a"},
+};
+
+static const app_key_map flow_keys[] = {
+    {"mach = ", "flow", "mach"},      {"alpha_deg = ", "flow", "alpha"}, {"gamma = ", "flow", "gamma"},
+    {"cfl = ", "flow", "cfl"},        {"k2 = ", "flow", "k2"},           {"k4 = ", "flow", "k4"},
+    {"irs_eps = ", "steady", "irs_eps"},
+};
+
+static const app_key_map deform_keys[] = {
+    {"submesh_radius = ", "deform", "submesh_radius"},
+    {"sor_sweeps = ", "deform", "sor_sweeps"},
+    {"sor_omega = ", "deform", "sor_omega"},
+    {"hinge", "structure", "c_beta"},
+};
+
+static void read_structure(const aeroserv_case *c, cl_cfg *g)
+{
+    aeroserv_structure_params *sp = &g->sp;
+    aeroserv_structure_params_init(sp);
+    sp->n_dof = 2; /* the flap is driven by the actuator: flap inertia neglected */
+    sp->a = app_real(c, "structure", "a");
+    sp->x_alpha = app_real(c, "structure", "x_alpha");
+    sp->r_alpha2 = app_real(c, "structure", "r_alpha2");
+    sp->omega_h_ratio = app_real(c, "structure", "omega_h_ratio");
+    sp->mu = app_real(c, "structure", "mu");
+    sp->c_beta = app_real(c, "structure", "c_beta");
+    sp->x_beta = app_real(c, "structure", "x_beta");
+    sp->r_beta2 = app_real(c, "structure", "r_beta2");
+    sp->omega_beta_ratio = app_real(c, "structure", "omega_beta_ratio");
+    sp->eta = app_real(c, "structure", "eta");
+    sp->zeta_h = app_real(c, "structure", "zeta_h");
+    sp->zeta_alpha = app_real(c, "structure", "zeta_alpha");
+    sp->zeta_beta = app_real(c, "structure", "zeta_beta");
+    sp->u_reduced = app_real(c, "structure", "u_reduced");
+    sp->mach = g->mach;
+    g->x_ea = 0.5 * (1.0 + sp->a);
+    g->x_hinge = 0.5 * (1.0 + sp->c_beta);
+}
+
+static aeroserv_flow *create_flow(const aeroserv_case *c, const cl_cfg *g)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = g->mesh;
+    fp.mach = g->mach;
+    fp.alpha_deg = app_real(c, "flow", "alpha");
+    fp.gamma = app_real(c, "flow", "gamma");
+    fp.k2 = app_real(c, "flow", "k2");
+    fp.k4 = app_real(c, "flow", "k4");
+    fp.cfl = app_real(c, "flow", "cfl");
+    fp.irs_eps = app_real(c, "steady", "irs_eps");
+    fp.moment_x = g->x_ea; /* C_m about the elastic axis, C_h about the hinge of [structure] */
+    fp.hinge_x = g->x_hinge;
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    aeroserv_flow *flow = NULL;
+    aeroserv_status st = aeroserv_flow_create(&fp, &flow);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), flow_keys, sizeof flow_keys / sizeof flow_keys[0]);
+        return NULL;
+    }
+    return flow;
+}
+
+static aeroserv_deformer *create_deformer(const aeroserv_case *c, const cl_cfg *g)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_deformer_params dp;
+    aeroserv_deformer_params_init(&dp);
+    dp.mesh = g->mesh;
+    dp.pivot_x = g->x_ea;
+    dp.hinge_x = g->x_hinge;
+    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
+    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
+    dp.sor_omega = app_real(c, "deform", "sor_omega");
+    dp.error_text = err;
+    dp.error_text_size = sizeof err;
+    aeroserv_deformer *d = NULL;
+    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), deform_keys,
+                           sizeof deform_keys / sizeof deform_keys[0]);
+        return NULL;
+    }
+    return d;
+}
+
+static aeroserv_structure *create_structure(const aeroserv_case *c, const cl_cfg *g)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_structure_params sp = g->sp;
+    sp.error_text = err;
+    sp.error_text_size = sizeof err;
+    aeroserv_structure *s = NULL;
+    aeroserv_status st = aeroserv_structure_create(&sp, &s);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), structure_keys,
+                           sizeof structure_keys / sizeof structure_keys[0]);
+        return NULL;
+    }
+    return s;
+}
+
+/* The [control] parameters of the loop (handles and dt set per run). */
+static void read_control(const aeroserv_case *c, cl_cfg *g)
+{
+    aeroserv_adaptive_params *p = &g->ap;
+    aeroserv_adaptive_params_init(p);
+    p->sensor_x = app_real(c, "control", "sensor_x");
+    p->filter_order = (int)app_int(c, "control", "filter_order");
+    p->n_modes = (int)app_int(c, "control", "modes");
+    p->lambda = app_real(c, "control", "lambda");
+    p->r_u = app_real(c, "control", "r_u");
+    p->beta_max = app_real(c, "control", "beta_max") * DEG;
+    p->rate_max = app_real(c, "control", "rate_deg") * AEROSERV_ACTUATOR_PAPER_RATE;
+    p->tau = app_real(c, "control", "tau");
+    p->learning_samples = (int)app_int(c, "control", "learning");
+    p->random_amplitude = app_real(c, "control", "learning_amplitude") * DEG;
+    p->seed = (unsigned long)app_int(c, "control", "seed");
+    p->disturbance_sample = app_int(c, "control", "learning") + app_int(c, "control", "disturb_after");
+    const char *kind = app_string(c, "control", "disturbance");
+    const double size = app_real(c, "control", "disturbance_size");
+    p->disturbance_size = size;
+    if (strcmp(kind, "hdot") == 0) {
+        p->disturbance = AEROSERV_ADAPTIVE_DISTURB_HDOT;
+    } else if (strcmp(kind, "alphadot") == 0) {
+        p->disturbance = AEROSERV_ADAPTIVE_DISTURB_ALPHADOT;
+        p->disturbance_size = size * DEG;
+    } else if (strcmp(kind, "h") == 0) {
+        p->disturbance = AEROSERV_ADAPTIVE_DISTURB_H;
+    } else if (strcmp(kind, "alpha") == 0) {
+        p->disturbance = AEROSERV_ADAPTIVE_DISTURB_ALPHA;
+        p->disturbance_size = size * DEG;
+    } else {
+        p->disturbance = AEROSERV_ADAPTIVE_DISTURB_NONE;
+    }
+    g->samples = app_int(c, "control", "samples");
+    p->max_samples = g->samples;
+}
+
+/* One run of the loop from the steady state; 0 completed, 1 a step failed (r->msg, the
+ * records up to it kept), -1 set-up error (reported). */
+static int run_loop(const aeroserv_case *c, const cl_cfg *g, int open_loop, cl_result *r, progress *prog,
+                    const char *label)
+{
+    memset(r, 0, sizeof *r);
+    int rc = -1;
+    aeroserv_flow *flow = NULL;
+    aeroserv_structure *st = NULL;
+    aeroserv_deformer *def = NULL;
+    aeroserv_coupled *cpl = NULL;
+    aeroserv_adaptive *ad = NULL;
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    log_ctx lc = {prog};
+    aeroserv_status s;
+    if (!(flow = create_flow(c, g))) goto out;
+    const size_t n = g->n;
+    if ((s = aeroserv_flow_set_state(flow, g->w0, g->w0 + n, g->w0 + 2 * n, g->w0 + 3 * n, n)) != AEROSERV_OK) {
+        app_report_flow_error(c, flow, s);
+        goto out;
+    }
+    if (!(st = create_structure(c, g))) goto out;
+    if (!(def = create_deformer(c, g))) goto out;
+    aeroserv_coupled_params cp;
+    aeroserv_coupled_params_init(&cp);
+    cp.flow = flow;
+    cp.structure = st;
+    cp.deformer = def;
+    cp.scheme = g->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
+    cp.dt = g->dt;
+    cp.pivot_x = g->x_ea;
+    cp.hinge_x = g->x_hinge;
+    cp.dual_max_inner = g->max_inner;
+    cp.dual_orders = g->orders;
+    cp.error_text = err;
+    cp.error_text_size = sizeof err;
+    if ((s = aeroserv_coupled_create(&cp, &cpl)) != AEROSERV_OK) {
+        app_error("%s", err[0] ? err : aeroserv_strerror(s));
+        goto out;
+    }
+    aeroserv_adaptive_params ap = g->ap;
+    ap.coupled = cpl;
+    ap.structure = st;
+    ap.dt = g->dt;
+    ap.t_e = g->te;
+    ap.cutoff = app_real(c, "control", "cutoff_fraction") * PI / g->te;
+    ap.open_loop = open_loop;
+    ap.log = log_cb;
+    ap.log_user = &lc;
+    ap.error_text = err;
+    ap.error_text_size = sizeof err;
+    if ((s = aeroserv_adaptive_create(&ap, &ad)) != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(s), control_keys,
+                           sizeof control_keys / sizeof control_keys[0]);
+        goto out;
+    }
+    r->s = malloc((size_t)g->samples * sizeof *r->s);
+    r->w = malloc((size_t)(g->samples * g->nps) * sizeof *r->w);
+    if (!r->s || !r->w) {
+        app_error("out of memory (%ld samples of %ld steps)", g->samples, g->nps);
+        goto out;
+    }
+    const long total = g->samples * g->nps;
+    const double t_run = progress_now();
+    rc = 0;
+    for (long i = 0; i < total; i++) {
+        s = aeroserv_adaptive_step(ad);
+        if (s != AEROSERV_OK) {
+            r->status = s;
+            snprintf(r->msg, sizeof r->msg, "%s", aeroserv_adaptive_last_error(ad));
+            rc = 1;
+            break;
+        }
+        aeroserv_coupled_report rep;
+        aeroserv_coupled_get_report(cpl, &rep);
+        r->inner_total += rep.inner;
+        if (prog->enabled) {
+            aeroserv_adaptive_step_record w;
+            aeroserv_adaptive_get_step_record(ad, i, &w);
+            const long k = aeroserv_adaptive_get_sample_count(ad);
+            double el = progress_now() - t_run, rate = el > 0 ? (double)(i + 1) / el : 0;
+            char eta[32];
+            progress_format_time(rate > 0 ? (double)(total - i - 1) / rate : -1, eta, sizeof eta);
+            progress_show(prog, i + 1 == total, "%s: sample %ld/%ld  omega t/2pi %.2f  alpha %+.3f deg  beta %+.3f deg  ETA %s",
+                          label, k, g->samples, w.t / g->period, w.alpha / DEG, w.beta / DEG, eta);
+        }
+    }
+    r->wall_s = progress_now() - t_run;
+    progress_clear(prog);
+    r->ns = aeroserv_adaptive_get_sample_count(ad);
+    r->nw = aeroserv_adaptive_get_step_count(ad);
+    for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
+    for (long i = 0; i < r->nw; i++) aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
+out:
+    aeroserv_adaptive_destroy(ad);
+    aeroserv_coupled_destroy(cpl);
+    aeroserv_deformer_destroy(def);
+    aeroserv_structure_destroy(st);
+    aeroserv_flow_destroy(flow);
+    return rc;
+}
+
+static void result_free(cl_result *r)
+{
+    free(r->s);
+    free(r->w);
+}
+
+static const char *phase_name(int ph)
+{
+    switch (ph) {
+    case AEROSERV_ADAPTIVE_LEARNING: return "learning";
+    case AEROSERV_ADAPTIVE_ENGAGED: return "engaged";
+    case AEROSERV_ADAPTIVE_OPEN_LOOP: return "open";
+    default: return "hold";
+    }
+}
+
+static int write_samples(const char *dir, const cl_cfg *g, const cl_result *r, const cl_result *o)
+{
+    out_file f;
+    if (!out_open(&f, dir, "closedloop_samples.csv")) return -1;
+    const int nt = 4 * g->ap.n_modes;
+    fprintf(f.f, "k,step,t,omega_t_over_2pi,phase,y,y_filtered,command_deg,beta_deg,h_over_b,alpha_deg,"
+                 "prediction_error,gain_norm,saturated,disturbed");
+    for (int j = 0; j < nt; j++) fprintf(f.f, ",%s_%d", j < nt / 2 ? "a" : "b", j < nt / 2 ? j + 1 : j - nt / 2 + 1);
+    if (o) fprintf(f.f, ",y_filtered_open,h_over_b_open,alpha_deg_open");
+    fputc('\n', f.f);
+    for (long k = 0; k < r->ns; k++) {
+        const aeroserv_adaptive_sample *s = &r->s[k];
+        fprintf(f.f, "%ld,%ld,%.10g,%.8f,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%d", s->k, s->step, s->t,
+                s->t / g->period, phase_name(s->phase), s->y, s->y_filtered, s->command / DEG, s->beta / DEG, s->h,
+                s->alpha / DEG, s->prediction_error, s->gain_norm, s->saturated, s->disturbed);
+        for (int j = 0; j < nt; j++) fprintf(f.f, ",%.10g", s->theta[j]);
+        if (o && k < o->ns)
+            fprintf(f.f, ",%.10g,%.10g,%.10g", o->s[k].y_filtered, o->s[k].h, o->s[k].alpha / DEG);
+        else if (o)
+            fprintf(f.f, ",,,");
+        fputc('\n', f.f);
+    }
+    return out_close(&f);
+}
+
+static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, const cl_result *o)
+{
+    out_file f;
+    if (!out_open(&f, dir, "closedloop_steps.csv")) return -1;
+    fprintf(f.f, "step,t,omega_t_over_2pi,h_over_b,alpha_deg,beta_deg,command_deg,y,y_filtered");
+    if (o) fprintf(f.f, ",h_over_b_open,alpha_deg_open,y_filtered_open");
+    fputc('\n', f.f);
+    fprintf(f.f, "0,0,0.00000000,0,0,0,0,%.10g,%.10g", r->ns ? r->s[0].y : 0.0, r->ns ? r->s[0].y_filtered : 0.0);
+    if (o) fprintf(f.f, ",0,0,%.10g", o->ns ? o->s[0].y_filtered : 0.0);
+    fputc('\n', f.f);
+    for (long i = 0; i < r->nw; i++) {
+        const aeroserv_adaptive_step_record *w = &r->w[i];
+        fprintf(f.f, "%ld,%.10g,%.8f,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", w->step, w->t, w->t / g->period, w->h,
+                w->alpha / DEG, w->beta / DEG, w->command / DEG, w->y, w->y_filtered);
+        if (o && i < o->nw)
+            fprintf(f.f, ",%.10g,%.10g,%.10g", o->w[i].h, o->w[i].alpha / DEG, o->w[i].y_filtered);
+        else if (o)
+            fprintf(f.f, ",,,");
+        fputc('\n', f.f);
+    }
+    return out_close(&f);
+}
+
+/* Pitch envelope of a run around the disturbance instant td. */
+typedef struct cl_env {
+    int have_dist;       /* the disturbance was reached */
+    double before;       /* max |alpha| over the pitch period before the disturbance, rad */
+    double peak;         /* over the first pitch period after it */
+    double end;          /* over the last pitch period of the run */
+    double t_half;       /* pitch periods from the disturbance until |alpha| stays below peak/2; < 0 never */
+    double beta_peak;    /* max |beta| */
+    long saturated;      /* samples whose command was limited */
+    long at_limit;       /* samples with the flap at +-beta_max */
+} cl_env;
+
+static void envelope(const cl_cfg *g, const cl_result *r, cl_env *e)
+{
+    memset(e, 0, sizeof *e);
+    e->t_half = -1;
+    const long kd = g->ap.disturbance_sample;
+    const double P = g->period;
+    double td = 0;
+    e->have_dist = kd < r->ns && g->ap.disturbance != AEROSERV_ADAPTIVE_DISTURB_NONE;
+    if (kd < r->ns) td = r->s[kd].t;
+    else if (r->nw) td = r->w[r->nw - 1].t;
+    const double tend = r->nw ? r->w[r->nw - 1].t : 0;
+    for (long i = 0; i < r->nw; i++) {
+        const double t = r->w[i].t, a = fabs(r->w[i].alpha);
+        if (t <= td && t > td - P) e->before = fmax(e->before, a);
+        if (t > td && t <= td + P) e->peak = fmax(e->peak, a);
+        if (t > tend - P) e->end = fmax(e->end, a);
+        e->beta_peak = fmax(e->beta_peak, fabs(r->w[i].beta));
+    }
+    for (long k = 0; k < r->ns; k++) {
+        e->saturated += r->s[k].saturated;
+        e->at_limit += fabs(r->s[k].beta) >= g->ap.beta_max * (1 - 1e-12);
+    }
+    if (e->have_dist && e->peak > 0) {
+        /* last step above peak/2: the envelope stays below it afterwards */
+        long last = -1;
+        for (long i = 0; i < r->nw; i++)
+            if (r->w[i].t > td && fabs(r->w[i].alpha) > 0.5 * e->peak) last = i;
+        if (last >= 0 && last + 1 < r->nw && tend - r->w[last].t >= P) e->t_half = (r->w[last].t - td) / P;
+    }
+}
+
+/* "suppressed", "not suppressed", or "undecided (...)". */
+static const char *verdict(const cl_cfg *g, const cl_result *r, const cl_env *e)
+{
+    if (!e->have_dist) return "undecided (the run ends before the disturbance)";
+    const double td = r->s[g->ap.disturbance_sample].t, tend = r->w[r->nw - 1].t;
+    if (tend - td < 2 * g->period) return "undecided (the run ends less than 2 pitch periods after the disturbance)";
+    return e->t_half >= 0 && e->end <= 0.5 * e->peak ? "suppressed" : "not suppressed";
+}
+
+static int write_plot(const char *dir, const char *name, int open)
+{
+    char png[4096], tmp[4200], csv[4200], script[8192];
+    out_png_paths(dir, "comparison.png", png, sizeof png, tmp, sizeof tmp);
+    app_path(csv, sizeof csv, dir, "closedloop_steps.csv");
+    int len = snprintf(script, sizeof script,
+                       "set terminal pngcairo size 1200,1200 font 'sans,14'\n"
+                       "set output '%s'\n"
+                       "set datafile separator ','\n"
+                       "set grid\n"
+                       "set key top left\n"
+                       "set multiplot layout 3,1 title \"%s\" noenhanced\n"
+                       "set xlabel '{/Symbol w}_{/Symbol a} t/2{/Symbol p}'\n",
+                       tmp, name);
+    const char *panels[3][2] = {{"{/Symbol a} (deg)", "5"}, {"h/b", "4"}, {"{/Symbol b} (deg)", "6"}};
+    const int open_col[3] = {11, 10, 0};
+    for (int k = 0; k < 3; k++) {
+        char extra[256] = "";
+        if (open && open_col[k])
+            snprintf(extra, sizeof extra, ", '' skip 1 using 3:%d with lines lw 1.5 dt 2 lc rgb '#808080' title 'open loop'",
+                     open_col[k]);
+        len += snprintf(script + len, sizeof script - (size_t)len,
+                        "set ylabel '%s'; plot '%s' skip 1 using 3:%s with lines lw 2 lc rgb '#c03020' title 'closed "
+                        "loop'%s\n",
+                        panels[k][0], csv, panels[k][1], extra);
+    }
+    snprintf(script + len, sizeof script - (size_t)len, "unset multiplot\n");
+    return app_gnuplot(script, tmp, png);
+}
+
+int cmd_closedloop(const app_options *o)
+{
+    aeroserv_case *c = app_load_case(o);
+    if (!c) return 1;
+    int rc = 1;
+    aeroserv_mesh *m = NULL;
+    aeroserv_flow *flow = NULL;
+    double *w0 = NULL;
+    cl_result rc_closed, rc_open;
+    memset(&rc_closed, 0, sizeof rc_closed);
+    memset(&rc_open, 0, sizeof rc_open);
+    char dir[4096];
+    progress prog;
+    progress_init(&prog, 0);
+    cl_cfg g;
+    memset(&g, 0, sizeof g);
+    g.mach = app_real(c, "flow", "mach");
+    read_structure(c, &g);
+    read_control(c, &g);
+    g.dual = strcmp(app_string(c, "control", "scheme"), "dual") == 0;
+    g.max_inner = (int)app_int(c, "control", "dual_max_inner");
+    g.orders = app_real(c, "control", "dual_orders");
+    aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
+    {
+        const char *file = NULL;
+        long line = 0;
+        if (aeroserv_case_get_source(c, "structure", "n_dof", &file, &line) == AEROSERV_OK && line > 0 &&
+            app_int(c, "structure", "n_dof") != 2) {
+            char origin[1024];
+            app_key_origin(c, "structure", "n_dof", origin, sizeof origin);
+            app_error("warning: %s ignored: closedloop drives the flap of the 2-DOF section by the actuator", origin);
+        }
+    }
+    /* the structure alone first: omega_alpha and the sampling time */
+    aeroserv_structure *st0 = create_structure(c, &g);
+    if (!st0) goto out;
+    g.omega_a = aeroserv_structure_get_omega_alpha(st0);
+    aeroserv_structure_destroy(st0);
+    g.period = 2 * PI / g.omega_a;
+    g.te = app_real(c, "control", "t_e") * PI / g.omega_a;
+    if (app_output_dir(c, dir, sizeof dir) != 0) goto out;
+    if (!(m = app_build_mesh(c))) goto out;
+    g.mesh = m;
+    aeroserv_mesh_counts nc;
+    aeroserv_mesh_get_counts(m, &nc);
+    g.n = nc.n_nodes;
+    if (!(flow = create_flow(c, &g))) goto out;
+    progress_init(&prog, progress_wanted(c, o->quiet));
+    aeroserv_flow_steady_report srep;
+    memset(&srep, 0, sizeof srep);
+    double swall = 0;
+    int sst = app_run_steady(c, flow, o->quiet, "steady start: ", &srep, &swall, NULL);
+    if (sst != AEROSERV_OK && sst != AEROSERV_ERR_NOT_CONVERGED) goto out;
+    w0 = malloc(4 * g.n * sizeof *w0);
+    if (!w0) {
+        app_error("out of memory");
+        goto out;
+    }
+    aeroserv_flow_get_state(flow, w0, w0 + g.n, w0 + 2 * g.n, w0 + 3 * g.n, g.n);
+    g.w0 = w0;
+    double dt_stable = 0;
+    aeroserv_status s = aeroserv_flow_get_stable_dt(flow, &dt_stable);
+    if (s != AEROSERV_OK) {
+        app_report_flow_error(c, flow, s);
+        goto out;
+    }
+    aeroserv_flow_destroy(flow);
+    flow = NULL;
+    g.dt_stable = dt_stable;
+    g.nps = app_int(c, "control", "steps_per_sample");
+    if (g.nps == 0 && g.dual) g.nps = 8;
+    if (g.nps == 0) {
+        double q = ceil(g.te / dt_stable);
+        if (!(q <= 1e8)) {
+            app_error("stable time step %g: %g steps per sampling time %g", dt_stable, q, g.te);
+            goto out;
+        }
+        g.nps = q < 1 ? 1 : (long)q;
+    }
+    if (g.samples > 100000000L / g.nps) {
+        app_error("%ld samples of %ld steps: too many steps (at most 100000000)", g.samples, g.nps);
+        goto out;
+    }
+    g.dt = g.te / (double)g.nps;
+
+    const char *name = app_string(c, "case", "name");
+    if (run_loop(c, &g, 0, &rc_closed, &prog, "closed loop") < 0) goto out;
+    if (rc_closed.status != AEROSERV_OK) {
+        app_error("closed loop: %s", rc_closed.msg);
+        if (!g.dual && g.dt > g.dt_stable)
+            app_error("the time step %g exceeds the stable estimate %g: use [control] steps_per_sample = 0 or more "
+                      "than %ld",
+                      g.dt, g.dt_stable, g.nps);
+    }
+    if (g.compare) {
+        if (run_loop(c, &g, 1, &rc_open, &prog, "open loop") < 0) goto out;
+        if (rc_open.status != AEROSERV_OK) app_error("open loop: %s", rc_open.msg);
+    }
+    const cl_result *op = g.compare ? &rc_open : NULL;
+    if (write_samples(dir, &g, &rc_closed, op) != 0 || write_steps(dir, &g, &rc_closed, op) != 0) goto out;
+
+    /* summary */
+    cl_env ec, eo;
+    envelope(&g, &rc_closed, &ec);
+    if (op) envelope(&g, op, &eo);
+    aeroserv_actuator_params acp;
+    aeroserv_actuator_params_init(&acp);
+    acp.rate_max = g.ap.rate_max;
+    acp.tau = g.ap.tau;
+    acp.beta_max = g.ap.beta_max;
+    aeroserv_actuator *act = NULL;
+    double dmax = 0;
+    if (aeroserv_actuator_create(&acp, &act) == AEROSERV_OK) aeroserv_actuator_get_max_change(act, g.te, &dmax);
+    aeroserv_actuator_destroy(act);
+    long engaged_at = -1;
+    for (long k = 0; k < rc_closed.ns; k++)
+        if (rc_closed.s[k].phase == AEROSERV_ADAPTIVE_ENGAGED) {
+            engaged_at = k;
+            break;
+        }
+    char sum[8192];
+    size_t len = 0;
+#define ADD(...) len += (size_t)snprintf(sum + len, sizeof sum - len, __VA_ARGS__)
+    ADD("aeroserv closedloop: %s\n", name);
+    ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
+    ADD("  flight         M %g, U %g, mu %g, omega_alpha %.6g (flow time), pitch period %.6g\n", g.mach,
+        g.sp.u_reduced, g.sp.mu, g.omega_a, g.period);
+    ADD("  section        2 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
+        "(x = %.4g c), driven by the actuator\n",
+        g.sp.a, g.sp.x_alpha, g.sp.r_alpha2, g.sp.omega_h_ratio, g.sp.c_beta, g.x_hinge);
+    if (g.sp.eta != 1.0)
+        ADD("  eta            %g: no effect here (the 2-DOF equations have no hinge-moment equation; the flap is "
+            "kinematic)\n",
+            g.sp.eta);
+    ADD("  sampling       T_e %.6g (%g pi/omega_alpha), %ld flow steps of %.6g, %s\n", g.te,
+        app_real(c, "control", "t_e"), g.nps, g.dt,
+        g.dual ? "dual time stepping" : "explicit five-stage Runge-Kutta");
+    if (g.dual)
+        ADD("  dual time      %.1f inner iterations per step on average (at most %d, %g orders)\n",
+            rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders);
+    ADD("  sensor         acceleration at x = %g c, filter order %d, cutoff %.6g (%g of pi/T_e)\n", g.ap.sensor_x,
+        g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+        app_real(c, "control", "cutoff_fraction"));
+    ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
+        g.ap.beta_max / DEG, g.ap.rate_max / DEG, g.ap.tau, dmax / DEG);
+    ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
+        "sample %ld\n",
+        g.ap.n_modes, g.ap.lambda, g.ap.r_u, g.ap.learning_samples, g.ap.random_amplitude / DEG, g.ap.seed,
+        engaged_at);
+    ADD("  disturbance    %s %g at sample %ld (omega_alpha t/2pi = %.3f)\n", app_string(c, "control", "disturbance"),
+        app_real(c, "control", "disturbance_size"), g.ap.disturbance_sample,
+        (double)g.ap.disturbance_sample * g.te / g.period);
+    ADD("  run            %ld samples (%ld steps), omega_alpha t/2pi up to %.3f, %.1f s%s\n", rc_closed.ns,
+        rc_closed.nw, rc_closed.nw ? rc_closed.w[rc_closed.nw - 1].t / g.period : 0.0, rc_closed.wall_s,
+        rc_closed.status == AEROSERV_OK ? "" : " (STOPPED)");
+    if (rc_closed.status != AEROSERV_OK) ADD("  stopped        %s\n", rc_closed.msg);
+    ADD("  pitch amplitude (max |alpha| over one pitch period, deg):\n");
+    ADD("                 before disturbance  first period after  last period  time to halve (periods)\n");
+    char th[32];
+    if (ec.t_half >= 0) snprintf(th, sizeof th, "%.2f", ec.t_half);
+    else snprintf(th, sizeof th, "not halved");
+    ADD("  closed loop    %18.4f  %18.4f  %11.4f  %s\n", ec.before / DEG, ec.peak / DEG, ec.end / DEG, th);
+    if (op) {
+        if (eo.t_half >= 0) snprintf(th, sizeof th, "%.2f", eo.t_half);
+        else snprintf(th, sizeof th, "not halved");
+        ADD("  open loop      %18.4f  %18.4f  %11.4f  %s%s\n", eo.before / DEG, eo.peak / DEG, eo.end / DEG, th,
+            rc_open.status == AEROSERV_OK ? "" : " (STOPPED)");
+    }
+    ADD("  flap           peak |beta| %.4f deg; command limited at %ld of %ld samples; flap at the limit at %ld\n",
+        ec.beta_peak / DEG, ec.saturated, rc_closed.ns, ec.at_limit);
+    ADD("  verdict        %s\n", verdict(&g, &rc_closed, &ec));
+    if (op) ADD("  open loop      %s\n", verdict(&g, op, &eo));
+#undef ADD
+    int wrc = out_write_text(dir, "summary.txt", sum);
+    if (!o->quiet) {
+        fputs(sum, stdout);
+        printf("  results in     %s/\n", dir);
+    }
+    if (wrc != 0) goto out;
+    int png = 1;
+    aeroserv_case_get_bool(c, "output", "png", &png);
+    if (png && !o->no_png && write_plot(dir, name, op != NULL) < 0) goto out;
+    rc = rc_closed.status == AEROSERV_OK && (!op || rc_open.status == AEROSERV_OK) ? 0 : 1;
+out:
+    progress_clear(&prog);
+    result_free(&rc_closed);
+    result_free(&rc_open);
+    free(w0);
+    aeroserv_flow_destroy(flow);
+    aeroserv_mesh_destroy(m);
+    aeroserv_case_destroy(c);
+    return rc;
+}

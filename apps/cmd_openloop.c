@@ -1,0 +1,747 @@
+/* aeroserv openloop: the free response of the typical section in Euler flow (the paper's
+ * Figs. 7-9 and 11), and the helpers shared with aeroserv flutter and linflutter. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aeroserv/checkpoint.h"
+#include "app.h"
+#include "openloop.h"
+#include "outputs.h"
+#include "progress.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+#define MAX_SNAPSHOTS 64
+#define MAX_STEPS 20000000L
+
+/* ---- the section and the coupled system of a case --------------------------------- */
+
+static void report_at(const aeroserv_case *c, const char *section, const char *key, const char *why)
+{
+    char origin[1024];
+    app_key_origin(c, section, key, origin, sizeof origin);
+    app_error("%s: %s", origin, why);
+}
+
+int ol_config_read(const aeroserv_case *c, ol_config *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    aeroserv_structure_params *sp = &cfg->sp;
+    aeroserv_structure_params_init(sp);
+    sp->n_dof = (int)app_int(c, "structure", "n_dof");
+    sp->a = app_real(c, "structure", "a");
+    sp->x_alpha = app_real(c, "structure", "x_alpha");
+    sp->r_alpha2 = app_real(c, "structure", "r_alpha2");
+    sp->omega_h_ratio = app_real(c, "structure", "omega_h_ratio");
+    sp->mu = app_real(c, "structure", "mu");
+    sp->c_beta = app_real(c, "structure", "c_beta");
+    sp->x_beta = app_real(c, "structure", "x_beta");
+    sp->r_beta2 = app_real(c, "structure", "r_beta2");
+    sp->omega_beta_ratio = app_real(c, "structure", "omega_beta_ratio");
+    sp->eta = app_real(c, "structure", "eta");
+    sp->zeta_h = app_real(c, "structure", "zeta_h");
+    sp->zeta_alpha = app_real(c, "structure", "zeta_alpha");
+    sp->zeta_beta = app_real(c, "structure", "zeta_beta");
+    sp->u_reduced = app_real(c, "structure", "u_reduced");
+    sp->mach = app_real(c, "flow", "mach");
+    cfg->x_ea = 0.5 * (1.0 + sp->a);
+    cfg->x_hinge = 0.5 * (1.0 + sp->c_beta);
+    cfg->dual = strcmp(app_string(c, "openloop", "scheme"), "dual") == 0;
+    cfg->steps_per_period = app_int(c, "openloop", "steps_per_period");
+    cfg->periods = app_real(c, "openloop", "periods");
+    cfg->max_inner = (int)app_int(c, "openloop", "dual_max_inner");
+    cfg->orders = app_real(c, "openloop", "dual_orders");
+    cfg->q0[0] = app_real(c, "openloop", "h0");
+    cfg->q0[1] = app_real(c, "openloop", "alpha0") * DEG;
+    cfg->q0[2] = app_real(c, "openloop", "beta0") * DEG;
+    /* dh/dt = hdot0 c omega_alpha, so d(h/b)/d(omega_alpha t) = hdot0 c / b = 2 hdot0 */
+    cfg->qd0_scaled[0] = 2.0 * app_real(c, "openloop", "hdot0");
+    cfg->qd0_scaled[1] = app_real(c, "openloop", "alphadot0") * DEG;
+    cfg->qd0_scaled[2] = 0.0;
+    cfg->start_steady = strcmp(app_string(c, "openloop", "start"), "steady") == 0;
+    if (sp->n_dof == 2 && cfg->q0[2] != 0) {
+        report_at(c, "openloop", "beta0", "an initial flap angle needs [structure] n_dof = 3 (the 2-DOF flap is locked at 0)");
+        return -1;
+    }
+    return 0;
+}
+
+/* Library names of the structure's parameters and the keys they come from (specific
+ * patterns first: "x_beta = " contains "a = "). */
+static const app_key_map structure_keys[] = {
+    {"n_dof = ", "structure", "n_dof"},
+    {"mu = ", "structure", "mu"},
+    {"u_reduced = ", "structure", "u_reduced"},
+    {"mach = ", "flow", "mach"},
+    {"omega_h_ratio = ", "structure", "omega_h_ratio"},
+    {"omega_beta_ratio = ", "structure", "omega_beta_ratio"},
+    {"r_alpha2 = ", "structure", "r_alpha2"},
+    {"leading minor", "structure", "x_beta"},
+    {"r_beta2 = ", "structure", "r_beta2"},
+    {"c_beta = ", "structure", "c_beta"},
+    {"x_beta = ", "structure", "x_beta"},
+    {"eta = ", "structure", "eta"},
+    {"damping ratios", "structure", "zeta_alpha"},
+    {"a = ", "structure", "a"},
+};
+
+aeroserv_structure *ol_create_structure(const aeroserv_case *c, const ol_config *cfg, double mach, double u,
+                                        char *err, size_t err_size)
+{
+    char buf[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_structure_params sp = cfg->sp;
+    sp.mach = mach;
+    sp.u_reduced = u;
+    sp.error_text = buf;
+    sp.error_text_size = sizeof buf;
+    aeroserv_structure *s = NULL;
+    aeroserv_status st = aeroserv_structure_create(&sp, &s);
+    if (st != AEROSERV_OK) {
+        const char *msg = buf[0] ? buf : aeroserv_strerror(st);
+        if (err)
+            snprintf(err, err_size, "%s", msg);
+        else
+            app_report_refusal(c, msg, structure_keys, sizeof structure_keys / sizeof structure_keys[0]);
+        return NULL;
+    }
+    return s;
+}
+
+static const app_key_map flow_keys[] = {
+    {"mach = ", "flow", "mach"},       {"alpha_deg = ", "flow", "alpha"}, {"gamma = ", "flow", "gamma"},
+    {"cfl = ", "flow", "cfl"},         {"k2 = ", "flow", "k2"},           {"k4 = ", "flow", "k4"},
+    {"irs_eps = ", "steady", "irs_eps"}, {"moment or hinge point", "structure", "a"},
+};
+
+aeroserv_flow *ol_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg, double mach)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = mesh;
+    fp.mach = mach;
+    fp.alpha_deg = app_real(c, "flow", "alpha");
+    fp.gamma = app_real(c, "flow", "gamma");
+    fp.k2 = app_real(c, "flow", "k2");
+    fp.k4 = app_real(c, "flow", "k4");
+    fp.cfl = app_real(c, "flow", "cfl");
+    fp.irs_eps = app_real(c, "steady", "irs_eps");
+    fp.moment_x = cfg->x_ea;
+    fp.moment_y = 0.0;
+    fp.hinge_x = cfg->x_hinge;
+    fp.hinge_y = 0.0;
+    fp.error_text = err;
+    fp.error_text_size = sizeof err;
+    aeroserv_flow *flow = NULL;
+    aeroserv_status st = aeroserv_flow_create(&fp, &flow);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), flow_keys, sizeof flow_keys / sizeof flow_keys[0]);
+        return NULL;
+    }
+    return flow;
+}
+
+static const app_key_map deform_keys[] = {
+    {"pivot", "structure", "a"},
+    {"hinge", "structure", "c_beta"},
+    {"submesh_radius = ", "deform", "submesh_radius"},
+    {"sor_sweeps = ", "deform", "sor_sweeps"},
+    {"sor_omega = ", "deform", "sor_omega"},
+};
+
+aeroserv_deformer *ol_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_deformer_params dp;
+    aeroserv_deformer_params_init(&dp);
+    dp.mesh = mesh;
+    dp.pivot_x = cfg->x_ea;
+    dp.pivot_y = 0.0;
+    dp.hinge_x = cfg->x_hinge;
+    dp.hinge_y = 0.0;
+    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
+    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
+    dp.sor_omega = app_real(c, "deform", "sor_omega");
+    dp.error_text = err;
+    dp.error_text_size = sizeof err;
+    aeroserv_deformer *d = NULL;
+    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
+    if (st != AEROSERV_OK) {
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), deform_keys,
+                           sizeof deform_keys / sizeof deform_keys[0]);
+        return NULL;
+    }
+    return d;
+}
+
+void ol_linflutter_section(const ol_config *cfg, aeroserv_linflutter_section *s)
+{
+    aeroserv_linflutter_section_init(s);
+    const aeroserv_structure_params *p = &cfg->sp;
+    s->n_dof = p->n_dof;
+    s->a = p->a;
+    s->x_alpha = p->x_alpha;
+    s->r_alpha2 = p->r_alpha2;
+    s->omega_h_over_alpha = p->omega_h_ratio;
+    s->mu = p->mu;
+    s->c_beta = p->c_beta;
+    s->x_beta = p->x_beta;
+    s->r_beta2 = p->r_beta2;
+    s->omega_beta_over_alpha = p->omega_beta_ratio;
+    s->damping_h = p->zeta_h;
+    s->damping_alpha = p->zeta_alpha;
+    s->damping_beta = p->zeta_beta;
+}
+
+/* ---- one run ------------------------------------------------------------------------ */
+
+const char *ol_kind_name(aeroserv_response_kind k)
+{
+    switch (k) {
+    case AEROSERV_RESPONSE_DECAYING: return "decaying";
+    case AEROSERV_RESPONSE_GROWING: return "flutter (growing)";
+    case AEROSERV_RESPONSE_LIMIT_CYCLE: return "limit cycle";
+    case AEROSERV_RESPONSE_DIVERGENCE: return "divergence";
+    case AEROSERV_RESPONSE_NEUTRAL: return "neutral";
+    default: return "unknown";
+    }
+}
+
+int ol_unstable(const ol_run *r)
+{
+    switch (r->kind) {
+    case AEROSERV_RESPONSE_DECAYING: return 0;
+    case AEROSERV_RESPONSE_GROWING:
+    case AEROSERV_RESPONSE_LIMIT_CYCLE:
+    case AEROSERV_RESPONSE_DIVERGENCE: return 1;
+    default: return r->dom.zeta < 0 ? 1 : 0;
+    }
+}
+
+void ol_classify(ol_run *r)
+{
+    r->classified = 0;
+    r->kind = AEROSERV_RESPONSE_UNKNOWN;
+    memset(&r->dom, 0, sizeof r->dom);
+    r->lco_amp = 0;
+    if (r->rows < 8) return;
+    double *y = malloc(r->rows * sizeof *y);
+    if (!y) return;
+    for (size_t k = 0; k < r->rows; k++) y[k] = r->hist[k * OL_NCOL + OL_ALPHA];
+    /* time in units of 1/omega_alpha: the frequency comes out as omega/omega_alpha */
+    if (aeroserv_identify_classify(y, r->rows, r->dt * r->omega_a, &r->kind, &r->dom, &r->lco_amp, NULL) ==
+        AEROSERV_OK)
+        r->classified = 1;
+    free(y);
+}
+
+static void record_row(ol_run *r, long step)
+{
+    double q[3] = {0, 0, 0}, beta = 0;
+    aeroserv_coupled_get_state(r->cpl, q, NULL);
+    aeroserv_coupled_get_flap(r->cpl, &beta);
+    aeroserv_flow_loads L;
+    memset(&L, 0, sizeof L);
+    aeroserv_coupled_get_loads(r->cpl, &L);
+    double *v = r->hist + (size_t)step * OL_NCOL;
+    v[OL_T] = (double)step * r->dt;
+    v[OL_WT] = v[OL_T] * r->omega_a / (2.0 * PI);
+    v[OL_H] = q[0];
+    v[OL_ALPHA] = q[1] / DEG;
+    v[OL_BETA] = beta / DEG;
+    v[OL_CL] = L.cl;
+    v[OL_CM] = L.cm;
+    v[OL_CH] = L.ch;
+    r->rows = (size_t)step + 1;
+}
+
+/* The user blob of an openloop checkpoint: this header, then the history rows 0 .. step. */
+typedef struct ol_blob {
+    char magic[8];
+    int64_t step, spp, ncol, inner_total;
+    double dt;
+} ol_blob;
+
+static const char OL_MAGIC[8] = {'A', 'S', 'O', 'L', 'H', 'I', 'S', '1'};
+
+static int write_checkpoint(ol_run *r, long step)
+{
+    size_t hb = (size_t)(step + 1) * OL_NCOL * sizeof(double);
+    unsigned char *blob = malloc(sizeof(ol_blob) + hb);
+    if (!blob) {
+        snprintf(r->msg, sizeof r->msg, "checkpoint: out of memory");
+        return -1;
+    }
+    ol_blob h;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, OL_MAGIC, sizeof h.magic);
+    h.step = step;
+    h.spp = r->spp;
+    h.ncol = OL_NCOL;
+    h.inner_total = r->inner_total;
+    h.dt = r->dt;
+    memcpy(blob, &h, sizeof h);
+    memcpy(blob + sizeof h, r->hist, hb);
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_status st = aeroserv_checkpoint_write(r->cpl, r->checkpoint_path, blob, sizeof h + hb, err, sizeof err);
+    free(blob);
+    if (st != AEROSERV_OK) {
+        r->status = st;
+        snprintf(r->msg, sizeof r->msg, "checkpoint at step %ld: %s", step, err[0] ? err : aeroserv_strerror(st));
+        return -1;
+    }
+    return 0;
+}
+
+static int read_checkpoint(ol_run *r)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_checkpoint_info info;
+    memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    aeroserv_status st = aeroserv_checkpoint_get_info(r->restart_path, &info, err, sizeof err);
+    if (st != AEROSERV_OK) {
+        snprintf(r->msg, sizeof r->msg, "restart: %s", err[0] ? err : aeroserv_strerror(st));
+        return -1;
+    }
+    if (info.user_size < sizeof(ol_blob) || info.user_size > sizeof(ol_blob) + (size_t)(r->total + 1) * OL_NCOL * 8) {
+        snprintf(r->msg, sizeof r->msg,
+                 "restart: %s: not an openloop checkpoint, or one of a run longer than this one's %ld steps "
+                 "(history of %zu bytes)",
+                 r->restart_path, r->total, info.user_size);
+        return -1;
+    }
+    unsigned char *blob = malloc(info.user_size);
+    if (!blob) {
+        snprintf(r->msg, sizeof r->msg, "restart: out of memory");
+        return -1;
+    }
+    /* validate the blob before the system is touched: read it through get_info's size,
+     * then the library restores the state only if everything matches */
+    size_t got = 0;
+    st = aeroserv_checkpoint_read(r->cpl, r->restart_path, blob, info.user_size, &got, err, sizeof err);
+    if (st != AEROSERV_OK) {
+        free(blob);
+        snprintf(r->msg, sizeof r->msg, "restart: %s", err[0] ? err : aeroserv_strerror(st));
+        return -1;
+    }
+    ol_blob h;
+    memcpy(&h, blob, sizeof h);
+    if (memcmp(h.magic, OL_MAGIC, sizeof h.magic) != 0 || h.ncol != OL_NCOL || h.spp != r->spp || h.dt != r->dt ||
+        h.step < 0 || h.step > r->total || got != sizeof h + (size_t)(h.step + 1) * OL_NCOL * sizeof(double)) {
+        free(blob);
+        snprintf(r->msg, sizeof r->msg,
+                 "restart: %s: written by another run (steps per period %lld, dt %.17g; this run %ld, %.17g)",
+                 r->restart_path, (long long)h.spp, h.dt, r->spp, r->dt);
+        return -1;
+    }
+    memcpy(r->hist, blob + sizeof h, (size_t)(h.step + 1) * OL_NCOL * sizeof(double));
+    r->rows = (size_t)h.step + 1;
+    r->step0 = (long)h.step;
+    r->inner_total = (long)h.inner_total;
+    free(blob);
+    return 0;
+}
+
+int ol_run_exec(ol_run *r)
+{
+    const ol_config *cfg = r->cfg;
+    r->status = AEROSERV_OK;
+    r->msg[0] = '\0';
+    r->fail_step = 0;
+    r->stopped = 0;
+    r->rows = 0;
+    r->step0 = 0;
+    r->inner_total = 0;
+    r->inner_last = 0;
+    r->classified = 0;
+    r->kind = AEROSERV_RESPONSE_UNKNOWN;
+    r->omega_a = aeroserv_structure_get_omega_alpha(r->st);
+    r->period = 2.0 * PI / r->omega_a;
+    aeroserv_status st = aeroserv_flow_get_stable_dt(r->flow, &r->dt_stable);
+    if (st != AEROSERV_OK) {
+        snprintf(r->msg, sizeof r->msg, "stable time step: %s", aeroserv_flow_last_error(r->flow));
+        return -1;
+    }
+    long spp = cfg->steps_per_period;
+    if (spp == 0 && cfg->dual) spp = 64;
+    if (spp == 0) {
+        double s = ceil(r->period / r->dt_stable);
+        if (!(s <= (double)MAX_STEPS)) {
+            snprintf(r->msg, sizeof r->msg, "stable time step %g: %g steps per pitch period of %g", r->dt_stable, s,
+                     r->period);
+            return -1;
+        }
+        spp = s < 1 ? 1 : (long)s;
+    }
+    r->spp = spp;
+    r->dt = r->period / (double)spp;
+    double tot = floor(r->periods * (double)spp + 0.5);
+    if (!(tot <= (double)MAX_STEPS)) {
+        snprintf(r->msg, sizeof r->msg, "%g periods of %ld steps: too many steps (at most %ld)", r->periods, spp,
+                 MAX_STEPS);
+        return -1;
+    }
+    r->total = tot < 1 ? 1 : (long)tot;
+    free(r->hist);
+    r->hist = malloc((size_t)(r->total + 1) * OL_NCOL * sizeof *r->hist);
+    if (!r->hist) {
+        snprintf(r->msg, sizeof r->msg, "out of memory");
+        return -1;
+    }
+
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_coupled_params cp;
+    aeroserv_coupled_params_init(&cp);
+    cp.flow = r->flow;
+    cp.structure = r->st;
+    cp.deformer = r->def;
+    cp.scheme = cfg->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
+    cp.dt = r->dt;
+    cp.pivot_x = cfg->x_ea;
+    cp.pivot_y = 0.0;
+    cp.hinge_x = cfg->x_hinge;
+    cp.hinge_y = 0.0;
+    cp.dual_max_inner = cfg->max_inner;
+    cp.dual_orders = cfg->orders;
+    cp.error_text = err;
+    cp.error_text_size = sizeof err;
+    st = aeroserv_coupled_create(&cp, &r->cpl);
+    if (st != AEROSERV_OK) {
+        snprintf(r->msg, sizeof r->msg, "%s", err[0] ? err : aeroserv_strerror(st));
+        return -1;
+    }
+    const int n = aeroserv_structure_get_ndof(r->st);
+    if (r->restart_path && r->restart_path[0]) {
+        if (read_checkpoint(r) != 0) goto setup_fail;
+    } else {
+        double qd[3];
+        for (int i = 0; i < 3; i++) qd[i] = cfg->qd0_scaled[i] * r->omega_a;
+        st = aeroserv_coupled_set_state(r->cpl, cfg->q0, qd);
+        if (st != AEROSERV_OK) {
+            snprintf(r->msg, sizeof r->msg, "initial position (h/b %g, alpha %g deg%s): %s", cfg->q0[0],
+                     cfg->q0[1] / DEG, n == 3 ? ", flap set" : "", aeroserv_coupled_last_error(r->cpl));
+            goto setup_fail;
+        }
+        record_row(r, 0);
+    }
+    if (r->on_step && r->on_step(r->user, r, r->step0)) r->stopped = 1;
+
+    const double t0 = progress_now();
+    aeroserv_coupled_report rep;
+    for (long s = r->step0 + 1; s <= r->total && !r->stopped; s++) {
+        st = aeroserv_coupled_step(r->cpl);
+        if (st != AEROSERV_OK) {
+            r->status = st;
+            r->fail_step = s;
+            const double ph = (double)s * r->dt * r->omega_a / (2.0 * PI);
+            snprintf(r->msg, sizeof r->msg, "step %ld (omega_alpha t/2pi = %.4f): %s", s, ph,
+                     aeroserv_coupled_last_error(r->cpl));
+            break;
+        }
+        aeroserv_coupled_get_report(r->cpl, &rep);
+        r->inner_last = rep.inner;
+        r->inner_total += rep.inner;
+        record_row(r, s);
+        if (r->checkpoint_path && r->checkpoint_every > 0 && (s % r->checkpoint_every == 0 || s == r->total) &&
+            write_checkpoint(r, s) != 0) {
+            r->fail_step = s;
+            break;
+        }
+        if (r->on_step && r->on_step(r->user, r, s)) r->stopped = 1;
+    }
+    r->wall_s = progress_now() - t0;
+    aeroserv_coupled_destroy(r->cpl);
+    r->cpl = NULL;
+    ol_classify(r);
+    return r->msg[0] ? 1 : 0;
+setup_fail:
+    aeroserv_coupled_destroy(r->cpl);
+    r->cpl = NULL;
+    return -1;
+}
+
+void ol_run_free(ol_run *r)
+{
+    aeroserv_coupled_destroy(r->cpl);
+    r->cpl = NULL;
+    free(r->hist);
+    r->hist = NULL;
+    r->rows = 0;
+}
+
+/* ---- aeroserv openloop ----------------------------------------------------------------- */
+
+typedef struct ol_app {
+    progress prog;
+    const aeroserv_mesh *mesh;
+    const char *dir;
+    int vtu;
+    long snap_step[MAX_SNAPSHOTS];
+    char snap_label[MAX_SNAPSHOTS][32];
+    int n_snap;
+    int failed;           /* a snapshot could not be written */
+    double t_start;
+} ol_app;
+
+/* [openloop] snapshots: comma-separated times in pitch periods, >= 0. */
+static int parse_snapshots(const aeroserv_case *c, double *when, char labels[][32], int *n)
+{
+    const char *s = app_string(c, "openloop", "snapshots");
+    *n = 0;
+    while (*s) {
+        while (*s == ' ' || *s == ',') s++;
+        if (!*s) break;
+        char *end;
+        double v = strtod(s, &end);
+        const char *q = end;
+        while (*q == ' ') q++;
+        if (end == s || !(v >= 0 && v <= 1e6) || (*q && *q != ',') || *n == MAX_SNAPSHOTS) {
+            char why[160];
+            snprintf(why, sizeof why, "expected at most %d comma-separated times in pitch periods, each >= 0",
+                     MAX_SNAPSHOTS);
+            report_at(c, "openloop", "snapshots", why);
+            return -1;
+        }
+        snprintf(labels[*n], 32, "%.*s", (int)(end - s), s);
+        when[(*n)++] = v;
+        s = q;
+    }
+    return 0;
+}
+
+static int openloop_step(void *user, const ol_run *r, long step)
+{
+    ol_app *a = user;
+    for (int k = 0; k < a->n_snap; k++) {
+        if (a->snap_step[k] != step || !a->vtu) continue;
+        char name[128], path[4200];
+        snprintf(name, sizeof name, "flow_period_%s.vtu", a->snap_label[k]);
+        app_path(path, sizeof path, a->dir, name);
+        if (aeroserv_flow_write_vtu(r->flow, path) != AEROSERV_OK) {
+            progress_clear(&a->prog);
+            app_error("%s", aeroserv_flow_last_error(r->flow));
+            a->failed = 1;
+            return 1;
+        }
+    }
+    if (a->prog.enabled && step > r->step0) {
+        double el = progress_now() - a->t_start, rate = el > 0 ? (double)(step - r->step0) / el : 0;
+        char eta[32];
+        progress_format_time(rate > 0 ? (double)(r->total - step) / rate : -1, eta, sizeof eta);
+        const double *v = r->hist + (size_t)step * OL_NCOL;
+        progress_show(&a->prog, step == r->total,
+                      "step %ld/%ld  period %.2f/%g  t %.4g  inner %d  alpha %+.3f deg  h/b %+.4f  ETA %s", step,
+                      r->total, v[OL_WT], r->periods, v[OL_T], r->inner_last, v[OL_ALPHA], v[OL_H], eta);
+    }
+    return 0;
+}
+
+static int write_history(const char *dir, const ol_run *r)
+{
+    out_file o;
+    if (!out_open(&o, dir, "openloop_history.csv")) return -1;
+    fprintf(o.f, "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch\n");
+    for (size_t k = 0; k < r->rows; k++) {
+        const double *v = r->hist + k * OL_NCOL;
+        fprintf(o.f, "%.10g,%.8f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", v[OL_T], v[OL_WT], v[OL_H], v[OL_ALPHA],
+                v[OL_BETA], v[OL_CL], v[OL_CM], v[OL_CH]);
+    }
+    return out_close(&o);
+}
+
+static int write_plot(const char *dir, const char *name, int n_dof, const ol_run *r, double mach, double u)
+{
+    char png[4096], tmp[4200], hist[4200], script[8000];
+    app_path(hist, sizeof hist, dir, "openloop_history.csv");
+    out_png_paths(dir, "history.png", png, sizeof png, tmp, sizeof tmp);
+    int len = snprintf(script, sizeof script,
+                       "set terminal pngcairo size 1200,%d font 'sans,14'\n"
+                       "set output '%s'\n"
+                       "set datafile separator ','\n"
+                       "set grid\n"
+                       "set multiplot layout %d,1 title \"%s: M = %g, U = %g, %s\" noenhanced\n"
+                       "set xlabel 'NONDIMENSIONAL TIME: {/Symbol w}_{/Symbol a}t/2{/Symbol p}'\n"
+                       "set ylabel 'h/b'; plot '%s' skip 1 using 2:3 with lines lw 2 lc rgb '#c03020' notitle\n"
+                       "set ylabel '{/Symbol a} (deg)'; plot '%s' skip 1 using 2:4 with lines lw 2 lc rgb '#3060a0' "
+                       "notitle\n",
+                       n_dof == 3 ? 1200 : 900, tmp, n_dof == 3 ? 3 : 2, name, mach, u,
+                       r->classified ? ol_kind_name(r->kind) : "not classified", hist, hist);
+    if (n_dof == 3)
+        len += snprintf(script + len, sizeof script - (size_t)len,
+                        "set ylabel '{/Symbol b} (deg)'; plot '%s' skip 1 using 2:5 with lines lw 2 lc rgb '#208040' "
+                        "notitle\n",
+                        hist);
+    snprintf(script + len, sizeof script - (size_t)len, "unset multiplot\n");
+    return app_gnuplot(script, tmp, png);
+}
+
+int cmd_openloop(const app_options *o)
+{
+    aeroserv_case *c = app_load_case(o);
+    if (!c) return 1;
+    int rc = 1;
+    aeroserv_mesh *m = NULL;
+    aeroserv_flow *flow = NULL;
+    aeroserv_deformer *def = NULL;
+    aeroserv_structure *st = NULL;
+    char *sum = NULL;
+    ol_run run;
+    memset(&run, 0, sizeof run);
+    ol_config cfg;
+    ol_app app;
+    memset(&app, 0, sizeof app);
+    progress_init(&app.prog, 0);
+    char dir[4096], chk[4200], restart[4096] = "";
+    double snap_when[MAX_SNAPSHOTS];
+    if (ol_config_read(c, &cfg) != 0) goto out;
+    if (parse_snapshots(c, snap_when, app.snap_label, &app.n_snap) != 0) goto out;
+    const double M = app_real(c, "flow", "mach"), U = cfg.sp.u_reduced;
+    st = ol_create_structure(c, &cfg, M, U, NULL, 0);
+    if (!st) goto out;
+    if (aeroserv_case_get_path(c, "openloop", "restart", restart, sizeof restart) != AEROSERV_OK) {
+        app_error("%s", aeroserv_case_last_error(c));
+        goto out;
+    }
+    if (app_output_dir(c, dir, sizeof dir) != 0) goto out;
+    m = app_build_mesh(c);
+    if (!m) goto out;
+    flow = ol_create_flow(c, m, &cfg, M);
+    if (!flow) goto out;
+    def = ol_create_deformer(c, m, &cfg);
+    if (!def) goto out;
+    aeroserv_mesh_counts nc;
+    aeroserv_mesh_get_counts(m, &nc);
+    const char *name = app_string(c, "case", "name");
+    int vtu = 1, png = 1;
+    aeroserv_case_get_bool(c, "output", "vtu", &vtu);
+    aeroserv_case_get_bool(c, "output", "png", &png);
+
+    /* the initial flow: steady about the section at rest on the undeformed grid */
+    aeroserv_flow_steady_report srep;
+    memset(&srep, 0, sizeof srep);
+    double swall = 0;
+    int sst = AEROSERV_OK;
+    const int start_steady = cfg.start_steady && !restart[0];
+    if (start_steady) {
+        sst = app_run_steady(c, flow, o->quiet, "start: ", &srep, &swall, dir);
+        if (sst != AEROSERV_OK && sst != AEROSERV_ERR_NOT_CONVERGED) goto out;
+    }
+
+    run.cfg = &cfg;
+    run.flow = flow;
+    run.def = def;
+    run.st = st;
+    run.periods = cfg.periods;
+    run.on_step = openloop_step;
+    run.user = &app;
+    app_path(chk, sizeof chk, dir, "openloop.checkpoint");
+    run.checkpoint_path = chk;
+    run.checkpoint_every = app_int(c, "openloop", "checkpoint_every");
+    run.restart_path = restart[0] ? restart : NULL;
+    app.mesh = m;
+    app.dir = dir;
+    app.vtu = vtu;
+    /* snapshot steps need the step count: periods * steps per period, known once the
+     * step is; the run computes it the same way */
+    {
+        const double wa = aeroserv_structure_get_omega_alpha(st), period = 2 * PI / wa;
+        double dts = 0;
+        aeroserv_flow_get_stable_dt(flow, &dts);
+        long spp = cfg.steps_per_period ? cfg.steps_per_period : cfg.dual ? 64 : (long)fmax(1, ceil(period / dts));
+        for (int k = 0; k < app.n_snap; k++) app.snap_step[k] = lround(snap_when[k] * (double)spp);
+    }
+    progress_init(&app.prog, progress_wanted(c, o->quiet));
+    app.t_start = progress_now();
+    int er = ol_run_exec(&run);
+    progress_clear(&app.prog);
+    if (er < 0) {
+        app_error("%s", run.msg);
+        goto out;
+    }
+    if (app.failed) goto out;
+    if (er > 0) app_error("%s", run.msg);
+    if (write_history(dir, &run) != 0) goto out;
+
+    /* summary */
+    size_t cap = 8192, len = 0;
+    sum = malloc(cap);
+    if (!sum) {
+        app_error("out of memory");
+        goto out;
+    }
+#define ADD(...) len += (size_t)snprintf(sum + len, cap - len, __VA_ARGS__)
+    const aeroserv_structure_params *sp = &cfg.sp;
+    ADD("aeroserv openloop: %s\n", name);
+    ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
+    ADD("  section        %d DOF: a %g, x_alpha %g, r_alpha^2 %g, omega_h/omega_alpha %g, mu %g\n", sp->n_dof, sp->a,
+        sp->x_alpha, sp->r_alpha2, sp->omega_h_ratio, sp->mu);
+    if (sp->n_dof == 3)
+        ADD("  flap           c_beta %g, x_beta %g, r_beta^2 %g, omega_beta/omega_alpha %g, eta %g\n", sp->c_beta,
+            sp->x_beta, sp->r_beta2, sp->omega_beta_ratio, sp->eta);
+    ADD("  axes           elastic axis x/c = %g, hinge x/c = %g\n", cfg.x_ea, cfg.x_hinge);
+    ADD("  flight         M %g, U %g (U/sqrt(mu) = %.5g), omega_alpha = %.6g a_inf/c, pitch period %.6g c/a_inf\n", M,
+        U, U / sqrt(sp->mu), run.omega_a, run.period);
+    if (run.restart_path)
+        ADD("  initial        restarted from %s at step %ld\n", run.restart_path, run.step0);
+    else
+        ADD("  initial        h/b %g, alpha %g deg, beta %g deg; dh/dt %g c omega_alpha, dalpha/d(omega_alpha t) %g "
+            "deg\n",
+            cfg.q0[0], cfg.q0[1] / DEG, cfg.q0[2] / DEG, cfg.qd0_scaled[0] / 2, cfg.qd0_scaled[1] / DEG);
+    ADD("  time step      %.6g (%ld per pitch period; explicit stable estimate %.6g), %g periods, %ld steps\n", run.dt,
+        run.spp, run.dt_stable, run.periods, run.total);
+    if (cfg.dual)
+        ADD("  scheme         dual time (BDF2), %.1f inner iterations per step on average (at most %d, %g orders)\n",
+            run.rows > 1 ? (double)run.inner_total / (double)(run.rows - 1) : 0.0, cfg.max_inner, cfg.orders);
+    else
+        ADD("  scheme         explicit five-stage Runge-Kutta, flow and structure in the same stages (the paper's)\n");
+    if (run.restart_path)
+        ADD("  start          flow of the checkpoint\n");
+    else if (start_steady)
+        ADD("  start          steady flow at rest: %d iterations, %.2f orders%s, %.2f s\n", srep.iterations,
+            srep.orders, sst == AEROSERV_OK ? "" : " (NOT converged)", swall);
+    else
+        ADD("  start          uniform freestream\n");
+    ADD("  wall time      %.2f s (%.1f steps/s)\n", run.wall_s,
+        run.wall_s > 0 ? (double)(run.rows - 1 - (size_t)run.step0) / run.wall_s : 0.0);
+    if (er > 0) ADD("  BREAKDOWN      %s\n", run.msg);
+    if (run.classified) {
+        ADD("  response       %s", ol_kind_name(run.kind));
+        if (run.kind == AEROSERV_RESPONSE_LIMIT_CYCLE) ADD(", pitch amplitude %.4g deg", run.lco_amp);
+        ADD(": zeta %+.5f, omega/omega_alpha %.4f (fit confidence %.3f)\n", run.dom.zeta, run.dom.omega,
+            run.dom.confidence);
+    } else {
+        ADD("  response       not classified (%zu samples)\n", run.rows);
+    }
+    double amax = 0, hmax = 0;
+    for (size_t k = 0; k < run.rows; k++) {
+        amax = fmax(amax, fabs(run.hist[k * OL_NCOL + OL_ALPHA]));
+        hmax = fmax(hmax, fabs(run.hist[k * OL_NCOL + OL_H]));
+    }
+    const double *last = run.hist + (run.rows - 1) * OL_NCOL;
+    ADD("  final          omega_alpha t/2pi %.3f: h/b %+.5g, alpha %+.5g deg, beta %+.5g deg; max |h/b| %.4g, "
+        "max |alpha| %.4g deg\n",
+        last[OL_WT], last[OL_H], last[OL_ALPHA], last[OL_BETA], hmax, amax);
+    if (run.checkpoint_every > 0) ADD("  checkpoint     %s every %ld steps\n", chk, run.checkpoint_every);
+#undef ADD
+    int wrc = out_write_text(dir, "summary.txt", sum);
+    if (!o->quiet) {
+        fputs(sum, stdout);
+        printf("  results in     %s/\n", dir);
+    }
+    if (wrc != 0) goto out;
+    if (png && !o->no_png && write_plot(dir, name, sp->n_dof, &run, M, U) < 0) goto out;
+    rc = er == 0 ? 0 : 1;
+out:
+    progress_clear(&app.prog);
+    free(sum);
+    ol_run_free(&run);
+    aeroserv_structure_destroy(st);
+    aeroserv_deformer_destroy(def);
+    aeroserv_flow_destroy(flow);
+    aeroserv_mesh_destroy(m);
+    aeroserv_case_destroy(c);
+    return rc;
+}

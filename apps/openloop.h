@@ -1,0 +1,97 @@
+/* Shared helpers of aeroserv openloop, flutter and linflutter: the typical section of a
+ * case, the coupled system assembled from it, and one open-loop run (public API only). */
+#ifndef AEROSERV_APP_OPENLOOP_H
+#define AEROSERV_APP_OPENLOOP_H
+
+#include <stddef.h>
+
+#include "aeroserv/aeroserv.h"
+
+/* What [structure] and [openloop] say, read and checked once. */
+typedef struct ol_config {
+    aeroserv_structure_params sp; /* [structure]; mach and u_reduced set per run */
+    double x_ea, x_hinge;         /* elastic axis (1 + a)/2 and hinge (1 + c_beta)/2, chords */
+    int dual;                     /* [openloop] scheme = dual */
+    long steps_per_period;        /* as in the case: 0 = automatic */
+    double periods;               /* run length in pitch periods */
+    int max_inner;
+    double orders;
+    double q0[3];                 /* initial h/b, alpha, beta (rad) */
+    double qd0_scaled[3];         /* initial velocities per unit omega_alpha t: h'/b, alpha', beta' */
+    int start_steady;             /* [openloop] start = steady */
+} ol_config;
+
+/* Read [structure] and [openloop]; 0 on success, -1 on error (reported). */
+int ol_config_read(const aeroserv_case *c, ol_config *cfg);
+
+/* The typical section at a Mach number and reduced velocity. NULL on error: reported with
+ * the origin of the refused key unless quiet. */
+aeroserv_structure *ol_create_structure(const aeroserv_case *c, const ol_config *cfg, double mach, double u,
+                                        char *err, size_t err_size);
+
+/* The flow of [flow] at a given Mach number with the moment point at the elastic axis and
+ * the hinge of [structure]. NULL on error (reported). */
+aeroserv_flow *ol_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg, double mach);
+
+/* The deformer of [deform] about the elastic axis and the hinge. NULL on error (reported). */
+aeroserv_deformer *ol_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg);
+
+/* Columns of an open-loop history row. */
+enum { OL_T, OL_WT, OL_H, OL_ALPHA, OL_BETA, OL_CL, OL_CM, OL_CH, OL_NCOL };
+
+struct ol_run;
+/* Called after every step (and once for step 0 before the first); non-zero stops the run. */
+typedef int (*ol_step_fn)(void *user, const struct ol_run *r, long step);
+
+/* One open-loop run: inputs first, then what the run produced. */
+typedef struct ol_run {
+    const ol_config *cfg;
+    aeroserv_flow *flow;          /* borrowed; its state is the initial flow (start already applied) */
+    aeroserv_deformer *def;       /* borrowed */
+    aeroserv_structure *st;       /* borrowed */
+    double periods;               /* run length (cfg->periods or the flutter's) */
+    ol_step_fn on_step;           /* optional */
+    void *user;
+    const char *checkpoint_path;  /* openloop: write a checkpoint there every checkpoint_every steps */
+    long checkpoint_every;
+    const char *restart_path;     /* openloop: continue from this checkpoint */
+    /* results */
+    aeroserv_coupled *cpl;        /* alive during the run (for the callback), destroyed at its end */
+    double omega_a, period, dt, dt_stable;
+    long spp, total, step0;       /* steps per period, total steps, first step (restart) */
+    double *hist;                 /* (total + 1) x OL_NCOL rows: step 0 .. total */
+    size_t rows;
+    long inner_total;
+    int inner_last;
+    aeroserv_status status;       /* AEROSERV_OK, or the failure that stopped the run */
+    char msg[2048];               /* its message */
+    long fail_step;               /* step that failed (0 = none) */
+    int stopped;                  /* the callback stopped the run */
+    double wall_s;
+    /* identification of the pitch response (from ol_classify) */
+    int classified;               /* 1 if the classifier ran */
+    aeroserv_response_kind kind;
+    aeroserv_damping_estimate dom; /* omega in units of omega_alpha */
+    double lco_amp;               /* degrees */
+} ol_run;
+
+/* Run: coupled system created, initial state set (or restored), time stepped, the pitch
+ * response classified. Returns 0 when the run completed, 1 when a step failed (r->status,
+ * r->msg; the history up to it is kept and classified), -1 on a set-up error (r->msg). */
+int ol_run_exec(ol_run *r);
+void ol_run_free(ol_run *r);
+
+/* Classify the pitch history of a run (the rows it has). */
+void ol_classify(ol_run *r);
+
+/* "decaying", "flutter (growing)", "limit cycle", "divergence", "neutral", "unknown". */
+const char *ol_kind_name(aeroserv_response_kind k);
+
+/* Stable (0), unstable (1) by the identification; neutral and unknown follow the sign of
+ * the dominant damping (zeta < 0: unstable). */
+int ol_unstable(const ol_run *r);
+
+/* Typical section of [structure] for the Theodorsen solver. */
+void ol_linflutter_section(const ol_config *cfg, aeroserv_linflutter_section *s);
+
+#endif

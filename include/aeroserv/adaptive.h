@@ -1,0 +1,273 @@
+/**
+ * @file adaptive.h
+ * @brief The sampled-data adaptive flutter-suppression loop around a coupled system
+ *        (DESIGN.md §6, docs/closed-loop.md).
+ *
+ * Chain: sensor -> antialiasing filter -> U-D estimator -> LQ controller -> actuator -> flap.
+ * The loop borrows an aeroserv_coupled whose structure has two degrees of freedom (plunge
+ * and pitch); the flap is moved kinematically (its inertia neglected, the paper's simple
+ * actuator) by aeroserv_coupled_set_flap() at every flow step.
+ *
+ * One call of aeroserv_adaptive_step() is one flow step of length dt:
+ * - at a sampling instant t_k = k T_e (every T_e / dt flow steps, the first at the first
+ *   call): the filtered sensor output y_k and the previous command u_{k-1} update the
+ *   estimator; the command u_k is then
+ *   - samples 0 .. learning_samples - 1 (learning): uniform random in
+ *     [-random_amplitude, random_amplitude] from a fixed linear congruential generator;
+ *   - sample learning_samples: the controller engages (DARE) on the estimate and gives
+ *     u_k = -K x_k, limited to +-beta_max;
+ *   - later samples: one Riccati difference step with the latest estimate, then -K x_k;
+ *   - open loop (open_loop set): u_k = 0 at every sample (the estimator still runs);
+ *   and, at sample disturbance_sample, after u_k is computed, the disturbance (an impulse of
+ *   a structural velocity, or a jump of a displacement) is applied to the coupled system;
+ * - the actuator moves the flap toward the command over dt (rate limit, optional lag,
+ *   amplitude limit); the flap angle at the end of the step goes to
+ *   aeroserv_coupled_set_flap(), and the coupled system takes its step;
+ * - the sensor, the vertical acceleration at chord station sensor_x
+ *   (aeroserv_coupled_get_acceleration(), scaled by aeroserv_sensor_scale_acceleration()),
+ *   goes through the filter at the new instant.
+ *
+ * If the engagement fails (the model is not stabilisable), the learning excitation goes on
+ * and the engagement is tried again at the next sample (a warning is logged); if a
+ * Riccati difference step fails, the controller is engaged afresh at the next sample and
+ * the command is 0 meanwhile.
+ *
+ * Units (DESIGN.md §2): time is flow time c/a_inf, angles radians, plunge h/b.
+ *
+ * Thread note: one loop serves one thread at a time, and it drives its borrowed coupled
+ * system (and that system's flow, structure and deformer): nothing else may use them
+ * while the loop steps. Distinct loops on distinct coupled systems are independent.
+ */
+#ifndef AEROSERV_ADAPTIVE_H
+#define AEROSERV_ADAPTIVE_H
+
+#include "aeroserv/common.h"
+#include "aeroserv/coupled.h"
+#include "aeroserv/structure.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Opaque adaptive control loop. @since 0.1 */
+typedef struct aeroserv_adaptive aeroserv_adaptive;
+
+/** @brief Largest number of ARMA coefficients a sample record's estimate can hold (4 M for M = 16). @since 0.1 */
+#define AEROSERV_ADAPTIVE_MAX_THETA 64
+
+/** @brief The disturbance applied at the disturbance sample. @since 0.1 */
+typedef enum aeroserv_adaptive_disturbance {
+    AEROSERV_ADAPTIVE_DISTURB_NONE = 0,     ///< no disturbance
+    AEROSERV_ADAPTIVE_DISTURB_HDOT = 1,     ///< plunge-velocity impulse: delta h' = size c omega_alpha (positive down)
+    AEROSERV_ADAPTIVE_DISTURB_ALPHADOT = 2, ///< pitch-velocity impulse: delta alpha' = size omega_alpha (size in rad)
+    AEROSERV_ADAPTIVE_DISTURB_H = 3,        ///< plunge jump: delta h/b = size
+    AEROSERV_ADAPTIVE_DISTURB_ALPHA = 4     ///< pitch jump: delta alpha = size, rad
+} aeroserv_adaptive_disturbance;
+
+/** @brief Phase of the loop at a sample. @since 0.1 */
+typedef enum aeroserv_adaptive_phase {
+    AEROSERV_ADAPTIVE_LEARNING = 0,  ///< random excitation (learning period, or engagement not yet possible)
+    AEROSERV_ADAPTIVE_ENGAGED = 1,   ///< LQ command from the controller
+    AEROSERV_ADAPTIVE_OPEN_LOOP = 2, ///< flap held at 0 (open-loop comparison run)
+    AEROSERV_ADAPTIVE_HOLD = 3       ///< command 0 for one sample after a failed Riccati step
+} aeroserv_adaptive_phase;
+
+/**
+ * @brief Parameters of aeroserv_adaptive_create(). Initialise with
+ *        aeroserv_adaptive_params_init(); the library reads only the fields inside struct_size.
+ * @since 0.1
+ */
+typedef struct aeroserv_adaptive_params {
+    size_t struct_size;             ///< set by params_init; fields beyond it are not read
+    aeroserv_coupled *coupled;      ///< coupled system (borrowed, must outlive the loop; required)
+    const aeroserv_structure *structure; ///< its structure (borrowed; 2 DOF; gives omega_alpha; required)
+    double dt;                      ///< the coupled system's time step, flow time, > 0 (required; checked at the first step)
+    double t_e;                     ///< sampling time, flow time; 0 (default) = 0.4 pi / omega_alpha; rounded to a multiple of dt
+    double sensor_x;                ///< sensor chord station x/c (default 1: the trailing edge)
+    int filter_order;               ///< antialiasing sine-Butterworth order, 1..20 (default 10)
+    double cutoff;                  ///< filter cutoff, rad per flow time; 0 (default) = pi / (2 T_e), half the Nyquist frequency of T_e
+    int n_modes;                    ///< ARMA modes M >= 1 (default 2): 2M autoregressive and 2M moving-average coefficients
+    double lambda;                  ///< forgetting factor in (0, 1] (default 1)
+    double p0;                      ///< initial estimator covariance p0 I, > 0 (default 1e4)
+    double r_u;                     ///< LQ input weight, rad^-2, > 0 (default 0.01)
+    double beta_max;                ///< command and flap limit, rad, > 0 (default 4 deg)
+    double rate_max;                ///< flap rate limit, rad per flow time, > 0 (default AEROSERV_ACTUATOR_PAPER_RATE)
+    double tau;                     ///< actuator lag, flow time, >= 0 (default 0: none)
+    int learning_samples;           ///< samples of random excitation before engagement, >= 1 (default 24)
+    double random_amplitude;        ///< largest random command, rad, in [0, beta_max] (default 0.8 deg)
+    unsigned long seed;             ///< seed of the random excitation (default 1); the same seed gives the same run
+    long disturbance_sample;        ///< sample at which the disturbance is applied, >= 0 (default 72 = 24 + 48)
+    aeroserv_adaptive_disturbance disturbance; ///< kind (default AEROSERV_ADAPTIVE_DISTURB_HDOT)
+    double disturbance_size;        ///< size in the kind's unit (default -0.02: delta h' = -0.02 c omega_alpha)
+    int open_loop;                  ///< 1 = flap held at 0 throughout, same disturbance (default 0)
+    long max_samples;               ///< samples recorded at most (records are allocated at create), >= 1 (default 1000)
+    aeroserv_log_fn log;            ///< optional log callback (default NULL)
+    void *log_user;                 ///< its user pointer
+    char *error_text;               ///< optional buffer receiving a failed create's message (default NULL)
+    size_t error_text_size;         ///< its size in bytes (default 0)
+} aeroserv_adaptive_params;
+
+/** @brief What the loop did at one sampling instant. @since 0.1 */
+typedef struct aeroserv_adaptive_sample {
+    long k;                   ///< sample index (0 at the first step)
+    long step;                ///< flow steps done before this instant
+    double t;                 ///< flow time since the loop's first step
+    double y;                 ///< scaled sensor output 100 acc at the instant (unfiltered)
+    double y_filtered;        ///< the filtered output y_k given to the estimator
+    double command;           ///< command u_k, rad (within +-beta_max)
+    double beta;              ///< flap angle at the instant, rad
+    double h;                 ///< plunge h/b at the instant
+    double alpha;             ///< pitch at the instant, rad
+    double prediction_error;  ///< a priori prediction error of the estimator step
+    double gain_norm;         ///< Euclidean norm of the LQ gain K (0 when not engaged)
+    int saturated;            ///< 1 if -K x was limited to +-beta_max
+    int phase;                ///< an aeroserv_adaptive_phase
+    int disturbed;            ///< 1 at the sample after which the disturbance was applied
+    int n_theta;              ///< number of ARMA coefficients in theta (4 M)
+    double theta[AEROSERV_ADAPTIVE_MAX_THETA]; ///< estimate after the update: a_1..a_2M, b_1..b_2M
+} aeroserv_adaptive_sample;
+
+/** @brief The state at the end of one flow step. @since 0.1 */
+typedef struct aeroserv_adaptive_step_record {
+    long step;        ///< flow steps done (1 after the first call)
+    double t;         ///< flow time since the loop's first step
+    double h;         ///< plunge h/b
+    double alpha;     ///< pitch, rad
+    double beta;      ///< flap angle, rad
+    double command;   ///< command the actuator followed over the step, rad
+    double y;         ///< scaled sensor output 100 acc
+    double y_filtered; ///< filter output
+} aeroserv_adaptive_step_record;
+
+/**
+ * @brief Fill @p p with the defaults (the paper's: T_e = 0.4 pi/omega_alpha, trailing-edge
+ *        sensor, 10th-order filter at pi/(2 T_e), M = 2, lambda = 1, r_u = 0.01,
+ *        beta_max = 4 deg, 1 deg per c sqrt(gamma)/a_inf, 24 learning samples within
+ *        +-0.8 deg, plunge-velocity impulse -0.02 c omega_alpha at sample 72) and set its
+ *        struct_size. coupled, structure and dt must still be set.
+ * @param[out] p parameters to initialise (NULL ignored).
+ * @since 0.1
+ */
+AEROSERV_API void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p);
+
+/**
+ * @brief Create the loop: filter, estimator, controller and actuator, and the record
+ *        arrays for max_samples samples, so that aeroserv_adaptive_step() never allocates.
+ *
+ * T_e is rounded to the nearest whole number n >= 1 of flow steps; when n dt differs from
+ * T_e by more than 1e-9 relative, a warning naming both values goes to the log callback,
+ * and when it differs by more than 1 % the loop is refused.
+ * @param[in]  p   parameters (copied; the coupled system and structure are borrowed).
+ * @param[out] out new handle, NULL on failure.
+ * @return AEROSERV_OK;
+ *         AEROSERV_ERR_INVALID_ARG (@p p or @p out NULL, struct_size too small, coupled or
+ *         structure NULL: "adaptive: coupled and structure are both required");
+ *         AEROSERV_ERR_OUT_OF_RANGE (a value out of range; the message names the field and
+ *         value, e.g. "adaptive: n_modes = 0: must be >= 1", "adaptive: r_u = 0: must be > 0
+ *         and finite", "adaptive: beta_max = 0: must be > 0", "adaptive: t_e = 1.05: not
+ *         within 1 % of a multiple of dt = 0.5 (nearest 1)"); AEROSERV_ERR_STATE (the
+ *         structure has 3 degrees of freedom); AEROSERV_ERR_NO_MEMORY.
+ *         The message of a failure goes to p->error_text when given.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *p,
+                                                      aeroserv_adaptive **out);
+
+/**
+ * @brief Destroy the loop and what it created (the borrowed coupled system is not touched).
+ * @param[in] a the loop (NULL accepted).
+ * @since 0.1
+ */
+AEROSERV_API void aeroserv_adaptive_destroy(aeroserv_adaptive *a);
+
+/**
+ * @brief Text of the latest failure on this handle.
+ * @param[in] a the loop.
+ * @return the message ("" if none, or if @p a is NULL); owned by the handle, valid until
+ *         the next call on it.
+ * @since 0.1
+ */
+AEROSERV_API const char *aeroserv_adaptive_last_error(const aeroserv_adaptive *a);
+
+/**
+ * @brief One flow step of the loop (with the sampling-instant work first when the step
+ *        starts at one). Does not allocate.
+ * @param[in] a the loop.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (@p a NULL); AEROSERV_ERR_STATE (the record
+ *         capacity of max_samples samples is used up, or the coupled system's step is not
+ *         dt); a failure of the coupled system (its message, prefixed "adaptive: step N: ")
+ *         or of a control stage (e.g. a non-finite sensor value, AEROSERV_ERR_OUT_OF_RANGE).
+ *         After a failure the loop refuses further steps with the same status.
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_step(aeroserv_adaptive *a);
+
+/**
+ * @brief Sampling interval actually used, n dt.
+ * @param[in] a the loop.
+ * @return T_e in flow time; 0 when @p a is NULL.
+ * @since 0.1
+ */
+AEROSERV_API double aeroserv_adaptive_get_sampling_time(const aeroserv_adaptive *a);
+
+/**
+ * @brief Flow steps per sample, n = T_e / dt.
+ * @param[in] a the loop.
+ * @return n; 0 when @p a is NULL.
+ * @since 0.1
+ */
+AEROSERV_API long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive *a);
+
+/**
+ * @brief Filter cutoff actually used.
+ * @param[in] a the loop.
+ * @return omega_c in rad per flow time; 0 when @p a is NULL.
+ * @since 0.1
+ */
+AEROSERV_API double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a);
+
+/**
+ * @brief Number of sampling instants processed so far (records 0 .. count - 1).
+ * @param[in] a the loop.
+ * @return the count; 0 when @p a is NULL.
+ * @since 0.1
+ */
+AEROSERV_API long aeroserv_adaptive_get_sample_count(const aeroserv_adaptive *a);
+
+/**
+ * @brief Number of flow steps done so far (step records 0 .. count - 1).
+ * @param[in] a the loop.
+ * @return the count; 0 when @p a is NULL.
+ * @since 0.1
+ */
+AEROSERV_API long aeroserv_adaptive_get_step_count(const aeroserv_adaptive *a);
+
+/**
+ * @brief The record of sample @p k.
+ * @param[in]  a   the loop.
+ * @param[in]  k   sample index, 0 .. aeroserv_adaptive_get_sample_count() - 1.
+ * @param[out] rec the record (copied).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer); AEROSERV_ERR_OUT_OF_RANGE
+ *         (@p k not recorded yet).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_get_sample(const aeroserv_adaptive *a, long k,
+                                                          aeroserv_adaptive_sample *rec);
+
+/**
+ * @brief The record of flow step @p i (0 = the first step).
+ * @param[in]  a   the loop.
+ * @param[in]  i   step index, 0 .. aeroserv_adaptive_get_step_count() - 1.
+ * @param[out] rec the record (copied).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer); AEROSERV_ERR_OUT_OF_RANGE
+ *         (@p i not recorded yet).
+ * @since 0.1
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, long i,
+                                                               aeroserv_adaptive_step_record *rec);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROSERV_ADAPTIVE_H */

@@ -1,0 +1,495 @@
+/* The sampled-data adaptive loop: sensor -> filter -> estimator -> controller -> actuator
+ * -> flap, around a borrowed coupled system (DESIGN.md §6, docs/closed-loop.md). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../common/common_internal.h"
+#include "aeroserv/actuator.h"
+#include "aeroserv/adaptive.h"
+#include "aeroserv/controller.h"
+#include "aeroserv/coupled.h"
+#include "aeroserv/estimator.h"
+#include "aeroserv/filter.h"
+#include "aeroserv/structure.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+/* largest number of step records (and so of steps) one loop may keep */
+#define MAX_STEP_RECORDS 100000000L
+
+struct aeroserv_adaptive {
+    aeroserv__err err;
+    aeroserv_adaptive_params p;  /* with the defaults resolved */
+    aeroserv_coupled *cpl;
+    aeroserv_filter *filt;
+    aeroserv_estimator *est;
+    aeroserv_controller *ctl;
+    aeroserv_actuator *act;
+    double omega_alpha;
+    long nps;                    /* flow steps per sample */
+    double t_e, cutoff;
+    int n_theta, n_state;
+    uint64_t rng;
+    /* loop state */
+    long nstep, nsample;
+    double t0;                   /* flow time at the first step */
+    double y_raw, y_filt;        /* sensor at the current instant */
+    double command, u_prev;      /* command being followed; the previous sample's */
+    int started;
+    aeroserv_status failed;      /* sticky failure */
+    double *theta, *phi, *x, *K;
+    aeroserv_adaptive_sample *samples;
+    aeroserv_adaptive_step_record *steps;
+    long cap_samples, cap_steps;
+};
+
+void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p)
+{
+    if (!p) return;
+    memset(p, 0, sizeof *p);
+    p->struct_size = sizeof *p;
+    p->t_e = 0.0;
+    p->sensor_x = 1.0;
+    p->filter_order = 10;
+    p->cutoff = 0.0;
+    p->n_modes = 2;
+    p->lambda = 1.0;
+    p->p0 = 1e4;
+    p->r_u = 0.01;
+    p->beta_max = 4.0 * DEG;
+    p->rate_max = AEROSERV_ACTUATOR_PAPER_RATE;
+    p->tau = 0.0;
+    p->learning_samples = 24;
+    p->random_amplitude = 0.8 * DEG;
+    p->seed = 1;
+    p->disturbance_sample = 72;
+    p->disturbance = AEROSERV_ADAPTIVE_DISTURB_HDOT;
+    p->disturbance_size = -0.02;
+    p->open_loop = 0;
+    p->max_samples = 1000;
+}
+
+void aeroserv_adaptive_destroy(aeroserv_adaptive *a)
+{
+    if (!a) return;
+    aeroserv_filter_destroy(a->filt);
+    aeroserv_estimator_destroy(a->est);
+    aeroserv_controller_destroy(a->ctl);
+    aeroserv_actuator_destroy(a->act);
+    free(a->theta);
+    free(a->samples);
+    free(a->steps);
+    free(a);
+}
+
+const char *aeroserv_adaptive_last_error(const aeroserv_adaptive *a) { return a ? a->err.text : ""; }
+
+/* 64-bit linear congruential generator (Knuth's MMIX constants); uniform in [-1, 1]
+ * from the top 53 bits. Reproducible on every platform. */
+static double rng_uniform(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    double u = (double)(*s >> 11) * (1.0 / 9007199254740992.0); /* [0, 1) */
+    return 2.0 * u - 1.0;
+}
+
+#define RANGE(cond, fmt, ...)                                                                  \
+    do {                                                                                       \
+        if (!(cond)) {                                                                         \
+            st = aeroserv__fail(&err, AEROSERV_ERR_OUT_OF_RANGE, "adaptive: " fmt, __VA_ARGS__); \
+            goto fail;                                                                         \
+        }                                                                                      \
+    } while (0)
+
+aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aeroserv_adaptive **out)
+{
+    aeroserv__err err;
+    aeroserv__err_init(&err, NULL, NULL);
+    if (!out) return AEROSERV_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!pp || pp->struct_size < offsetof(aeroserv_adaptive_params, log)) return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_adaptive_params p;
+    aeroserv_adaptive_params_init(&p);
+    memcpy(&p, pp, pp->struct_size < sizeof p ? pp->struct_size : sizeof p);
+    p.struct_size = sizeof p;
+    aeroserv__err_init(&err, p.log, p.log_user);
+    aeroserv_status st = AEROSERV_OK;
+    aeroserv_adaptive *a = NULL;
+    char sub[AEROSERV_ERROR_TEXT_MAX];
+
+    if (!p.coupled || !p.structure) {
+        st = aeroserv__fail(&err, AEROSERV_ERR_INVALID_ARG, "adaptive: coupled and structure are both required");
+        goto fail;
+    }
+    const int ndof = aeroserv_structure_get_ndof(p.structure);
+    if (ndof != 2) {
+        st = aeroserv__fail(&err, AEROSERV_ERR_STATE,
+                            "adaptive: the structure has %d degrees of freedom: the actuator drives the flap of a "
+                            "2-DOF structure",
+                            ndof);
+        goto fail;
+    }
+    const double wa = aeroserv_structure_get_omega_alpha(p.structure);
+    RANGE(isfinite(wa) && wa > 0, "omega_alpha = %g: must be > 0", wa);
+    RANGE(isfinite(p.dt) && p.dt > 0, "dt = %g: must be > 0", p.dt);
+    RANGE(p.n_modes >= 1, "n_modes = %d: must be >= 1", p.n_modes);
+    RANGE(4 * p.n_modes <= AEROSERV_ADAPTIVE_MAX_THETA, "n_modes = %d: at most %d", p.n_modes,
+          AEROSERV_ADAPTIVE_MAX_THETA / 4);
+    RANGE(isfinite(p.r_u) && p.r_u > 0, "r_u = %g: must be > 0 and finite", p.r_u);
+    RANGE(p.beta_max > 0 && isfinite(p.beta_max), "beta_max = %g: must be > 0", p.beta_max);
+    RANGE(p.lambda > 0 && p.lambda <= 1, "lambda = %g: out of range (0, 1]", p.lambda);
+    RANGE(isfinite(p.p0) && p.p0 > 0, "p0 = %g: must be > 0 and finite", p.p0);
+    RANGE(p.rate_max > 0, "rate_max = %g: must be > 0", p.rate_max);
+    RANGE(isfinite(p.tau) && p.tau >= 0, "tau = %g: must be >= 0 and finite", p.tau);
+    RANGE(isfinite(p.sensor_x), "sensor_x = %g: must be finite", p.sensor_x);
+    RANGE(p.filter_order >= 1 && p.filter_order <= AEROSERV_FILTER_MAX_ORDER, "filter_order = %d: out of range [1, %d]",
+          p.filter_order, AEROSERV_FILTER_MAX_ORDER);
+    RANGE(p.learning_samples >= 1, "learning_samples = %d: must be >= 1", p.learning_samples);
+    RANGE(p.random_amplitude >= 0 && p.random_amplitude <= p.beta_max,
+          "random_amplitude = %g: out of range [0, beta_max = %g]", p.random_amplitude, p.beta_max);
+    RANGE(p.disturbance_sample >= 0, "disturbance_sample = %ld: must be >= 0", p.disturbance_sample);
+    RANGE(p.disturbance >= AEROSERV_ADAPTIVE_DISTURB_NONE && p.disturbance <= AEROSERV_ADAPTIVE_DISTURB_ALPHA,
+          "disturbance = %d: unknown kind", (int)p.disturbance);
+    RANGE(isfinite(p.disturbance_size), "disturbance_size = %g: must be finite", p.disturbance_size);
+    RANGE(p.max_samples >= 1, "max_samples = %ld: must be >= 1", p.max_samples);
+
+    /* sampling time: a whole number of flow steps */
+    double te = p.t_e == 0.0 ? 0.4 * PI / wa : p.t_e;
+    RANGE(isfinite(te) && te > 0, "t_e = %g: must be > 0 (0: 0.4 pi / omega_alpha)", p.t_e);
+    double ratio = te / p.dt;
+    RANGE(ratio < 1e9, "t_e = %g: more than 1e9 flow steps of dt = %g", te, p.dt);
+    long nps = lround(ratio);
+    if (nps < 1) nps = 1;
+    const double te_used = (double)nps * p.dt;
+    const double rel = fabs(te_used - te) / te;
+    RANGE(rel <= 0.01, "t_e = %g: not within 1 %% of a multiple of dt = %g (nearest %ld)", te, p.dt, nps);
+    if (rel > 1e-9)
+        aeroserv__log(&err, AEROSERV_LOG_WARNING,
+                      "adaptive: t_e = %.9g rounded to %ld flow steps of dt = %.9g: t_e = %.9g (%.3g %% off)", te, nps,
+                      p.dt, te_used, 100.0 * rel);
+    RANGE(p.max_samples <= MAX_STEP_RECORDS / nps, "max_samples = %ld: more than %ld flow steps to record",
+          p.max_samples, MAX_STEP_RECORDS);
+    const double cutoff = p.cutoff == 0.0 ? PI / (2.0 * te_used) : p.cutoff;
+    RANGE(isfinite(cutoff) && cutoff > 0 && cutoff < PI / p.dt,
+          "cutoff = %g: out of range (0, pi/dt = %g) (0: pi / (2 T_e))", cutoff, PI / p.dt);
+    if (cutoff >= PI / te_used)
+        aeroserv__log(&err, AEROSERV_LOG_WARNING,
+                      "adaptive: cutoff = %g is not below the Nyquist frequency pi/T_e = %g of the sampling", cutoff,
+                      PI / te_used);
+
+    a = calloc(1, sizeof *a);
+    if (!a) {
+        st = aeroserv__fail(&err, AEROSERV_ERR_NO_MEMORY, "adaptive: out of memory");
+        goto fail;
+    }
+    a->err = err;
+    a->p = p;
+    a->p.t_e = te_used;
+    a->p.cutoff = cutoff;
+    a->cpl = p.coupled;
+    a->omega_alpha = wa;
+    a->nps = nps;
+    a->t_e = te_used;
+    a->cutoff = cutoff;
+    a->n_theta = 4 * p.n_modes;
+    a->n_state = 2 * p.n_modes;
+    a->rng = (uint64_t)p.seed;
+    a->cap_samples = p.max_samples;
+    a->cap_steps = p.max_samples * nps;
+    a->theta = aeroserv__calloc_array((size_t)(2 * a->n_theta + 2 * a->n_state), sizeof(double));
+    a->samples = aeroserv__calloc_array((size_t)a->cap_samples, sizeof *a->samples);
+    a->steps = aeroserv__calloc_array((size_t)a->cap_steps, sizeof *a->steps);
+    if (!a->theta || !a->samples || !a->steps) {
+        st = aeroserv__fail(&err, AEROSERV_ERR_NO_MEMORY, "adaptive: out of memory (%ld samples, %ld steps)",
+                            a->cap_samples, a->cap_steps);
+        goto fail;
+    }
+    a->phi = a->theta + a->n_theta;
+    a->x = a->phi + a->n_theta;
+    a->K = a->x + a->n_state;
+
+    sub[0] = '\0';
+    aeroserv_filter_params fp;
+    aeroserv_filter_params_init(&fp);
+    fp.order = p.filter_order;
+    fp.dt = p.dt;
+    fp.omega_c = cutoff;
+    fp.error_text = sub;
+    fp.error_text_size = sizeof sub;
+    if ((st = aeroserv_filter_create(&fp, &a->filt)) != AEROSERV_OK) {
+        st = aeroserv__fail(&err, st, "adaptive: %s", sub);
+        goto fail;
+    }
+    aeroserv_estimator_params ep;
+    aeroserv_estimator_params_init(&ep);
+    ep.n_modes = p.n_modes;
+    ep.lambda = p.lambda;
+    ep.p0 = p.p0;
+    ep.error_text = sub;
+    ep.error_text_size = sizeof sub;
+    if ((st = aeroserv_estimator_create(&ep, &a->est)) != AEROSERV_OK) {
+        st = aeroserv__fail(&err, st, "adaptive: %s", sub);
+        goto fail;
+    }
+    aeroserv_controller_params cp;
+    aeroserv_controller_params_init(&cp);
+    cp.n_modes = p.n_modes;
+    cp.r_u = p.r_u;
+    cp.beta_max = p.beta_max;
+    cp.error_text = sub;
+    cp.error_text_size = sizeof sub;
+    if ((st = aeroserv_controller_create(&cp, &a->ctl)) != AEROSERV_OK) {
+        st = aeroserv__fail(&err, st, "adaptive: %s", sub);
+        goto fail;
+    }
+    aeroserv_actuator_params ap;
+    aeroserv_actuator_params_init(&ap);
+    ap.rate_max = p.rate_max;
+    ap.tau = p.tau;
+    ap.beta_max = p.beta_max;
+    ap.beta0 = 0.0;
+    ap.error_text = sub;
+    ap.error_text_size = sizeof sub;
+    if ((st = aeroserv_actuator_create(&ap, &a->act)) != AEROSERV_OK) {
+        st = aeroserv__fail(&err, st, "adaptive: %s", sub);
+        goto fail;
+    }
+    a->failed = AEROSERV_OK;
+    *out = a;
+    return AEROSERV_OK;
+fail:
+    aeroserv_adaptive_destroy(a);
+    {
+        int has_buf = pp->struct_size >= offsetof(aeroserv_adaptive_params, error_text_size) + sizeof(size_t);
+        aeroserv__export_error(&err, has_buf ? pp->error_text : NULL, has_buf ? pp->error_text_size : 0);
+    }
+    return st;
+}
+
+#undef RANGE
+
+/* Record a failure and make it sticky. */
+static aeroserv_status fail_step(aeroserv_adaptive *a, aeroserv_status st, const char *what, const char *msg)
+{
+    aeroserv__fail(&a->err, st, "adaptive: step %ld: %s%s", a->nstep + 1, what, msg);
+    a->failed = st;
+    return st;
+}
+
+/* The sensor at the current instant through the filter. */
+static aeroserv_status measure(aeroserv_adaptive *a)
+{
+    double acc = 0, y = 0, yf = 0;
+    aeroserv_status st = aeroserv_coupled_get_acceleration(a->cpl, a->p.sensor_x, &acc);
+    if (st != AEROSERV_OK) return fail_step(a, st, "sensor: ", aeroserv_coupled_last_error(a->cpl));
+    if (aeroserv_sensor_scale_acceleration(acc, &y) != AEROSERV_OK)
+        return fail_step(a, AEROSERV_ERR_NONPHYSICAL, "sensor: ", "acceleration not finite");
+    st = aeroserv_filter_step(a->filt, y, &yf);
+    if (st != AEROSERV_OK) return fail_step(a, st, "filter: ", aeroserv_filter_last_error(a->filt));
+    a->y_raw = y;
+    a->y_filt = yf;
+    return AEROSERV_OK;
+}
+
+static double norm2(const double *v, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) s += v[i] * v[i];
+    return sqrt(s);
+}
+
+static aeroserv_status apply_disturbance(aeroserv_adaptive *a)
+{
+    double q[2], qd[2], d[2] = {0, 0};
+    const double size = a->p.disturbance_size, wa = a->omega_alpha;
+    aeroserv_status st = AEROSERV_OK;
+    switch (a->p.disturbance) {
+    case AEROSERV_ADAPTIVE_DISTURB_HDOT:
+        d[0] = size * wa / 0.5; /* h' = size c omega_a, so (h/b)' = 2 size omega_a */
+        st = aeroserv_coupled_add_velocity(a->cpl, d);
+        break;
+    case AEROSERV_ADAPTIVE_DISTURB_ALPHADOT:
+        d[1] = size * wa;
+        st = aeroserv_coupled_add_velocity(a->cpl, d);
+        break;
+    case AEROSERV_ADAPTIVE_DISTURB_H:
+    case AEROSERV_ADAPTIVE_DISTURB_ALPHA:
+        st = aeroserv_coupled_get_state(a->cpl, q, qd);
+        if (st != AEROSERV_OK) break;
+        q[a->p.disturbance == AEROSERV_ADAPTIVE_DISTURB_H ? 0 : 1] += size;
+        st = aeroserv_coupled_set_state(a->cpl, q, qd);
+        break;
+    default:
+        break;
+    }
+    if (st != AEROSERV_OK) return fail_step(a, st, "disturbance: ", aeroserv_coupled_last_error(a->cpl));
+    return AEROSERV_OK;
+}
+
+/* The work of sampling instant k = a->nsample. */
+static aeroserv_status sample(aeroserv_adaptive *a)
+{
+    const long k = a->nsample;
+    aeroserv_adaptive_sample *r = &a->samples[k];
+    memset(r, 0, sizeof *r);
+    r->k = k;
+    r->step = a->nstep;
+    r->y = a->y_raw;
+    r->y_filtered = a->y_filt;
+    r->n_theta = a->n_theta;
+    double e = 0;
+    aeroserv_status st = aeroserv_estimator_step(a->est, a->u_prev, a->y_filt, &e);
+    if (st != AEROSERV_OK) return fail_step(a, st, "estimator: ", aeroserv_estimator_last_error(a->est));
+    r->prediction_error = e;
+    aeroserv_estimator_get_theta(a->est, a->theta, (size_t)a->n_theta);
+    memcpy(r->theta, a->theta, (size_t)a->n_theta * sizeof(double));
+
+    double u = 0;
+    int phase, sat = 0;
+    if (a->p.open_loop) {
+        phase = AEROSERV_ADAPTIVE_OPEN_LOOP;
+    } else if (k < a->p.learning_samples) {
+        phase = AEROSERV_ADAPTIVE_LEARNING;
+        u = a->p.random_amplitude * rng_uniform(&a->rng);
+    } else {
+        if (!aeroserv_controller_is_engaged(a->ctl)) {
+            st = aeroserv_controller_engage(a->ctl, a->theta);
+            if (st != AEROSERV_OK) {
+                if (st != AEROSERV_ERR_NOT_CONVERGED && st != AEROSERV_ERR_LAPACK)
+                    return fail_step(a, st, "controller: ", aeroserv_controller_last_error(a->ctl));
+                aeroserv__log(&a->err, AEROSERV_LOG_WARNING,
+                              "adaptive: sample %ld: engagement failed (%s): random excitation goes on", k,
+                              aeroserv_controller_last_error(a->ctl));
+            } else {
+                aeroserv__log(&a->err, AEROSERV_LOG_INFO,
+                              "adaptive: sample %ld: controller engaged (DARE relative residual %.3g)", k,
+                              aeroserv_controller_get_dare_residual(a->ctl));
+            }
+            phase = st == AEROSERV_OK ? AEROSERV_ADAPTIVE_ENGAGED : AEROSERV_ADAPTIVE_LEARNING;
+            if (phase == AEROSERV_ADAPTIVE_LEARNING) u = a->p.random_amplitude * rng_uniform(&a->rng);
+        } else {
+            st = aeroserv_controller_update(a->ctl, a->theta);
+            if (st == AEROSERV_ERR_NONPHYSICAL) {
+                aeroserv__log(&a->err, AEROSERV_LOG_WARNING,
+                              "adaptive: sample %ld: Riccati step failed (%s): command 0, engaging afresh next", k,
+                              aeroserv_controller_last_error(a->ctl));
+                aeroserv_controller_reset(a->ctl);
+                phase = AEROSERV_ADAPTIVE_HOLD;
+            } else if (st != AEROSERV_OK) {
+                return fail_step(a, st, "controller: ", aeroserv_controller_last_error(a->ctl));
+            } else {
+                phase = AEROSERV_ADAPTIVE_ENGAGED;
+            }
+        }
+        if (phase == AEROSERV_ADAPTIVE_ENGAGED) {
+            aeroserv_estimator_get_regressor(a->est, a->phi, (size_t)a->n_theta);
+            st = aeroserv_controller_get_state(a->ctl, a->y_filt, a->phi, a->x);
+            if (st == AEROSERV_OK) st = aeroserv_controller_command(a->ctl, a->x, &u, &sat);
+            if (st != AEROSERV_OK) return fail_step(a, st, "controller: ", aeroserv_controller_last_error(a->ctl));
+            aeroserv_controller_get_gain(a->ctl, a->K, (size_t)a->n_state);
+            r->gain_norm = norm2(a->K, a->n_state);
+        }
+    }
+    r->command = u;
+    r->saturated = sat;
+    r->phase = phase;
+    a->command = u;
+    a->u_prev = u;
+
+    double q[2] = {0, 0};
+    aeroserv_coupled_get_state(a->cpl, q, NULL);
+    aeroserv_actuator_get_state(a->act, &r->beta, NULL, NULL);
+    r->h = q[0];
+    r->alpha = q[1];
+    aeroserv_coupled_report rep;
+    aeroserv_coupled_get_report(a->cpl, &rep);
+    r->t = rep.time - a->t0;
+
+    if (k == a->p.disturbance_sample && a->p.disturbance != AEROSERV_ADAPTIVE_DISTURB_NONE) {
+        st = apply_disturbance(a);
+        if (st != AEROSERV_OK) return st;
+        r->disturbed = 1;
+        aeroserv__log(&a->err, AEROSERV_LOG_INFO, "adaptive: sample %ld: disturbance applied", k);
+    }
+    a->nsample++;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_adaptive_step(aeroserv_adaptive *a)
+{
+    if (!a) return AEROSERV_ERR_INVALID_ARG;
+    if (a->failed != AEROSERV_OK) return a->failed;
+    aeroserv_status st;
+    aeroserv_coupled_report rep;
+    if (a->nstep >= a->cap_steps)
+        return aeroserv__fail(&a->err, AEROSERV_ERR_STATE, "adaptive: record capacity of %ld samples (%ld steps) used up",
+                              a->cap_samples, a->cap_steps);
+    if (!a->started) {
+        aeroserv_coupled_get_report(a->cpl, &rep);
+        a->t0 = rep.time;
+        if ((st = measure(a)) != AEROSERV_OK) return st;
+        a->started = 1;
+    }
+    if (a->nstep % a->nps == 0 && (st = sample(a)) != AEROSERV_OK) return st;
+
+    aeroserv_coupled_get_report(a->cpl, &rep);
+    const double t_before = rep.time;
+    double beta = 0;
+    st = aeroserv_actuator_step(a->act, a->command, a->p.dt, &beta, NULL);
+    if (st != AEROSERV_OK) return fail_step(a, st, "actuator: ", aeroserv_actuator_last_error(a->act));
+    if ((st = aeroserv_coupled_set_flap(a->cpl, beta)) != AEROSERV_OK || (st = aeroserv_coupled_step(a->cpl)) != AEROSERV_OK)
+        return fail_step(a, st, "", aeroserv_coupled_last_error(a->cpl));
+    aeroserv_coupled_get_report(a->cpl, &rep);
+    const double dt_done = rep.time - t_before;
+    if (a->nstep == 0 && !(fabs(dt_done - a->p.dt) <= 1e-9 * a->p.dt + 1e-12)) {
+        aeroserv__fail(&a->err, AEROSERV_ERR_STATE,
+                       "adaptive: the coupled system stepped %.12g, not dt = %.12g: give the loop the coupled "
+                       "system's time step",
+                       dt_done, a->p.dt);
+        a->failed = AEROSERV_ERR_STATE;
+        return AEROSERV_ERR_STATE;
+    }
+    if ((st = measure(a)) != AEROSERV_OK) return st;
+    aeroserv_adaptive_step_record *s = &a->steps[a->nstep];
+    double q[2] = {0, 0};
+    aeroserv_coupled_get_state(a->cpl, q, NULL);
+    a->nstep++;
+    s->step = a->nstep;
+    s->t = rep.time - a->t0;
+    s->h = q[0];
+    s->alpha = q[1];
+    s->beta = beta;
+    s->command = a->command;
+    s->y = a->y_raw;
+    s->y_filtered = a->y_filt;
+    return AEROSERV_OK;
+}
+
+double aeroserv_adaptive_get_sampling_time(const aeroserv_adaptive *a) { return a ? a->t_e : 0.0; }
+
+long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive *a) { return a ? a->nps : 0; }
+
+double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a) { return a ? a->cutoff : 0.0; }
+
+long aeroserv_adaptive_get_sample_count(const aeroserv_adaptive *a) { return a ? a->nsample : 0; }
+
+long aeroserv_adaptive_get_step_count(const aeroserv_adaptive *a) { return a ? a->nstep : 0; }
+
+aeroserv_status aeroserv_adaptive_get_sample(const aeroserv_adaptive *a, long k, aeroserv_adaptive_sample *rec)
+{
+    if (!a || !rec) return AEROSERV_ERR_INVALID_ARG;
+    if (k < 0 || k >= a->nsample) return AEROSERV_ERR_OUT_OF_RANGE;
+    *rec = a->samples[k];
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, long i,
+                                                  aeroserv_adaptive_step_record *rec)
+{
+    if (!a || !rec) return AEROSERV_ERR_INVALID_ARG;
+    if (i < 0 || i >= a->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
+    *rec = a->steps[i];
+    return AEROSERV_OK;
+}

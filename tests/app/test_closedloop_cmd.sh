@@ -1,0 +1,87 @@
+#!/bin/sh
+# aeroserv closedloop: a short run on a coarse mesh writes its files, the same case and
+# seed give byte-identical CSV, the schedule is in the samples file, bad input is
+# refused naming file:line:key; and the closed_loop example runs.
+set -eu
+exe=$1 work=$2 src=$3 shared=$4
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+small="--set mesh.n_surface=48 --set mesh.n_layers=12 --set mesh.first_height=0.02 --set steady.orders=5"
+# 80 samples of 4 dual-time steps: 24 learning, engagement, disturbance at 72
+short="--set control.samples=80 --set control.steps_per_sample=4 --set control.dual_max_inner=20 --set control.dual_orders=2"
+case="$src/cases/fig13_beta2.ini"
+
+rc=0
+"$exe" closedloop "$case" $small $short --output "$work/a" > "$work/a.txt" 2> "$work/a.err" || rc=$?
+[ $rc -eq 0 ] || { cat "$work/a.err"; fail "run exit status $rc"; }
+grep -v "gnuplot not found" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+for f in closedloop_samples.csv closedloop_steps.csv summary.txt; do [ -s "$work/a/$f" ] || fail "no $f"; done
+if command -v gnuplot >/dev/null; then
+  head -c 8 "$work/a/comparison.png" | od -An -c | grep -q "P   N   G" || fail "comparison.png is not a PNG"
+fi
+ls "$work/a" | grep -q tmp && fail "temporary file left"
+s="$work/a/closedloop_samples.csv" w="$work/a/closedloop_steps.csv"
+head -1 "$s" | grep -q "^k,step,t,omega_t_over_2pi,phase,y,y_filtered,command_deg,beta_deg,h_over_b,alpha_deg,prediction_error,gain_norm,saturated,disturbed,a_1,a_2,a_3,a_4,b_1,b_2,b_3,b_4,y_filtered_open,h_over_b_open,alpha_deg_open$" \
+  || fail "samples header: $(head -1 "$s")"
+[ "$(wc -l < "$s")" -eq 81 ] || fail "sample rows: $(wc -l < "$s")"
+[ "$(wc -l < "$w")" -eq 322 ] || fail "step rows: $(wc -l < "$w"), want 320 + step 0 + header"
+# schedule: learning 0..23 within 0.8 deg, engaged from 24, the disturbance at 72 only
+awk -F, 'NR>1 && NR<=25 && ($5!="learning" || $8>0.8 || $8<-0.8) {bad=1} END{exit bad}' "$s" || fail "learning samples"
+awk -F, 'NR==26 && $5!="engaged" {bad=1} END{exit bad}' "$s" || fail "engagement at sample 24"
+awk -F, 'NR>1 && (($15==1) != ($1==72)) {bad=1} END{exit bad}' "$s" || fail "disturbance flag"
+awk -F, 'NR>1 && ($9>2.0000001 || $9<-2.0000001 || $8>2.0000001 || $8<-2.0000001) {bad=1} END{exit bad}' "$s" || fail "beta_max = 2 deg"
+# the open loop: at rest until the disturbance, then moving
+awk -F, 'NR>1 && $1<=72 && ($26>1e-6 || $26<-1e-6) {bad=1} END{exit bad}' "$s" || fail "open loop not at rest before the disturbance"
+awk -F, 'NR>1 && $1>74 && ($25>1e-4 || $25<-1e-4) {moved=1} END{exit !moved}' "$s" || fail "open loop not disturbed"
+for k in "sampling       T_e" "verdict" "pitch amplitude" "engaged at sample 24" "at most 1.874 deg per T_e"; do
+  grep -q "$k" "$work/a.txt" || fail "summary line '$k'"
+done
+cmp -s "$work/a.txt" "$work/a/summary.txt" || true
+
+# the same case and seed: byte-identical CSV
+"$exe" closedloop "$case" $small $short --no-png --quiet --output "$work/b"
+cmp "$work/a/closedloop_samples.csv" "$work/b/closedloop_samples.csv" || fail "samples differ between identical runs"
+cmp "$work/a/closedloop_steps.csv" "$work/b/closedloop_steps.csv" || fail "steps differ between identical runs"
+# another seed: another excitation
+"$exe" closedloop "$case" $small --set control.samples=4 --set control.steps_per_sample=2 --set control.seed=7 \
+  --set control.compare_open_loop=false --no-png --quiet --output "$work/c"
+[ "$(sed -n 3p "$work/c/closedloop_samples.csv" | cut -d, -f8)" != "$(sed -n 3p "$work/a/closedloop_samples.csv" | cut -d, -f8)" ] \
+  || fail "seed has no effect"
+head -1 "$work/c/closedloop_samples.csv" | grep -q open && fail "open-loop columns without compare_open_loop"
+
+# eta is reported as without effect (2-DOF section, kinematic flap)
+"$exe" closedloop "$src/cases/fig17_eta075.ini" $small --set control.samples=2 --set control.steps_per_sample=2 \
+  --set control.compare_open_loop=false --no-png --output "$work/d" > "$work/d.txt"
+grep -q "eta            0.75: no effect" "$work/d.txt" || fail "eta note"
+"$exe" closedloop "$case" $small --set control.samples=2 --set control.steps_per_sample=2 \
+  --set control.compare_open_loop=false --no-png --quiet --output "$work/e"
+cmp "$work/d/closedloop_steps.csv" "$work/e/closedloop_steps.csv" || fail "eta 0.75 changed the run"
+
+# bad input: file:line: [control] key = value
+printf '[control]\nsamples = 4\nr_u = 0\n' > "$work/bad1.ini"
+rc=0; "$exe" closedloop "$work/bad1.ini" --output "$work/bad" 2> "$work/bad1.err" || rc=$?
+[ $rc -eq 1 ] || fail "r_u = 0: exit status $rc"
+grep -q "bad1.ini:3: \[control\] r_u = 0: out of range" "$work/bad1.err" || { cat "$work/bad1.err"; fail "r_u = 0 message"; }
+printf '[control]\nbeta_max = 0\n' > "$work/bad2.ini"
+rc=0; "$exe" closedloop "$work/bad2.ini" --output "$work/bad" 2> "$work/bad2.err" || rc=$?
+[ $rc -eq 1 ] || fail "beta_max = 0: exit status $rc"
+grep -q "bad2.ini:2: \[control\] beta_max = 0: out of range" "$work/bad2.err" || { cat "$work/bad2.err"; fail "beta_max = 0 message"; }
+# a value only the library can judge: the learning amplitude above beta_max
+printf '[control]\nsamples = 2\nsteps_per_sample = 2\nbeta_max = 0.5\n' > "$work/bad3.ini"
+rc=0; "$exe" closedloop "$work/bad3.ini" $small --output "$work/bad" 2> "$work/bad3.err" || rc=$?
+[ $rc -eq 1 ] || fail "learning amplitude: exit status $rc"
+grep -q "default: \[control\] learning_amplitude = 0.8: refused: adaptive: random_amplitude = " "$work/bad3.err" \
+  || { cat "$work/bad3.err"; fail "learning amplitude message"; }
+printf '[control]\ndisturbance = wind\n' > "$work/bad4.ini"
+rc=0; "$exe" closedloop "$work/bad4.ini" --output "$work/bad" 2> "$work/bad4.err" || rc=$?
+[ $rc -eq 1 ] || fail "disturbance kind: exit status $rc"
+grep -q "bad4.ini:2: \[control\] disturbance = wind" "$work/bad4.err" || { cat "$work/bad4.err"; fail "disturbance kind message"; }
+
+# the example (public API only), small arguments: samples, steps per sample
+ex="$(dirname "$exe")/examples/closed_loop"
+if [ -x "$ex" ]; then
+  "$ex" 30 2 > "$work/ex.txt" || fail "example exit status"
+  grep -q "^sample  29" "$work/ex.txt" || { cat "$work/ex.txt"; fail "example output"; }
+  grep -q "engaged" "$work/ex.txt" || fail "example: no engagement"
+fi
+echo "aeroserv closedloop tests passed"
