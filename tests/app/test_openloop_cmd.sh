@@ -54,6 +54,29 @@ awk -F, 'NR>2 && ($5>0.001 || $5<-0.001) {moved=1} END{exit !moved}' "$work/b/op
 grep -q "restarted from .* at step 32" "$work/c.txt" || fail "restart line"
 [ "$(wc -l < "$work/c/openloop_history.csv")" -eq 50 ] || fail "restarted history rows"
 cmp -s "$work/e/openloop_history.csv" "$work/c/openloop_history.csv" || fail "restarted history differs"
+# killed with SIGKILL mid-way and restarted from the last checkpoint: the final history is
+# byte-for-byte that of the uninterrupted run (the 1.5-period run e above)
+"$exe" openloop $small $fast --set openloop.periods=1.5 --set openloop.hdot0=0 --set openloop.alpha0=1 \
+   --set openloop.checkpoint_every=2 --no-png --quiet --output "$work/k" &
+pid=$!
+n=0
+while [ ! -s "$work/k/openloop.checkpoint" ] && [ $n -lt 3000 ]; do sleep 0.01; n=$((n + 1)); done
+kill -9 $pid 2>/dev/null || true
+wait $pid 2>/dev/null || true
+[ -s "$work/k/openloop.checkpoint" ] || fail "no checkpoint before the kill"
+"$exe" openloop $small $fast --set openloop.periods=1.5 --set openloop.hdot0=0 --set openloop.alpha0=1 \
+   --set openloop.checkpoint_every=2 --set openloop.restart="$work/k/openloop.checkpoint" --no-png \
+   --output "$work/k2" > "$work/k2.txt"
+step=$(sed -n 's/.*restarted from .* at step \([0-9]*\).*/\1/p' "$work/k2.txt")
+echo "killed, restarted at step $step of 48"
+[ -n "$step" ] && [ "$step" -lt 48 ] || fail "the run was not killed mid-way (restart at step '$step')"
+cmp -s "$work/e/openloop_history.csv" "$work/k2/openloop_history.csv" || fail "history after SIGKILL and restart differs"
+# a corrupted checkpoint is refused with a clear message
+cp "$work/k/openloop.checkpoint" "$work/bad.checkpoint"
+printf 'X' | dd of="$work/bad.checkpoint" bs=1 seek=300 conv=notrunc 2>/dev/null
+rc=0; "$exe" openloop $small $fast --set openloop.periods=1.5 --set openloop.hdot0=0 --set openloop.alpha0=1 \
+   --set openloop.restart="$work/bad.checkpoint" --no-png --output "$work/k3" 2> "$work/k3.err" || rc=$?
+[ $rc -eq 1 ] && grep -q "checksum" "$work/k3.err" || { cat "$work/k3.err"; fail "corrupted checkpoint accepted"; }
 rc=0; "$exe" openloop $small --set openloop.periods=2 --set openloop.steps_per_period=30 \
    --set openloop.restart="$work/b/openloop.checkpoint" --no-png --output "$work/d" 2> "$work/d.err" || rc=$?
 [ $rc -eq 1 ] && grep -q "restart: .*written by another run" "$work/d.err" || { cat "$work/d.err"; fail "restart of another run"; }
