@@ -12,3 +12,5 @@ echo "== bench/steady on the default generated mesh"
 "$build/bench/steady" NACA0012:128:32
 echo "== bench/forced on the default generated mesh"
 "$build/bench/forced" NACA0012:128:32
+echo "== bench/openloop on the paper-size mesh"
+"$build/bench/openloop" NACA64A006:128:32 15 0.5 64
