@@ -354,3 +354,58 @@ void app_report_flow_error(const aeroserv_case *c, const aeroserv_flow *flow, ae
     else
         app_error("%s", msg[0] ? msg : aeroserv_strerror(st));
 }
+
+aeroserv_deformer *app_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, double pivot_x,
+                                       double pivot_y, double hinge_x, double hinge_y, const app_key_map *origin,
+                                       size_t n_origin)
+{
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_deformer_params dp;
+    aeroserv_deformer_params_init(&dp);
+    dp.mesh = mesh;
+    dp.pivot_x = pivot_x;
+    dp.pivot_y = pivot_y;
+    dp.hinge_x = hinge_x;
+    dp.hinge_y = hinge_y;
+    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
+    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
+    dp.sor_omega = app_real(c, "deform", "sor_omega");
+    dp.error_text = err;
+    dp.error_text_size = sizeof err;
+    aeroserv_deformer *d = NULL;
+    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
+    if (st != AEROSERV_OK) {
+        app_key_map map[16];
+        static const app_key_map deform_keys[] = {
+            {"submesh_radius = ", "deform", "submesh_radius"},
+            {"sor_sweeps = ", "deform", "sor_sweeps"},
+            {"sor_omega = ", "deform", "sor_omega"},
+        };
+        size_t n = 0;
+        for (size_t k = 0; k < n_origin && n < 12; k++) map[n++] = origin[k];
+        for (size_t k = 0; k < sizeof deform_keys / sizeof deform_keys[0]; k++) map[n++] = deform_keys[k];
+        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), map, n);
+        return NULL;
+    }
+    return d;
+}
+
+void app_structure_params(const aeroserv_case *c, double mach, aeroserv_structure_params *sp)
+{
+    aeroserv_structure_params_init(sp);
+    sp->a = app_real(c, "structure", "a");
+    sp->x_alpha = app_real(c, "structure", "x_alpha");
+    sp->r_alpha2 = app_real(c, "structure", "r_alpha2");
+    sp->omega_h_ratio = app_real(c, "structure", "omega_h_ratio");
+    sp->mu = app_real(c, "structure", "mu");
+    sp->c_beta = app_real(c, "structure", "c_beta");
+    sp->x_beta = app_real(c, "structure", "x_beta");
+    sp->r_beta2 = app_real(c, "structure", "r_beta2");
+    sp->omega_beta_ratio = app_real(c, "structure", "omega_beta_ratio");
+    sp->eta = app_real(c, "structure", "eta");
+    sp->zeta_h = app_real(c, "structure", "zeta_h");
+    sp->zeta_alpha = app_real(c, "structure", "zeta_alpha");
+    sp->zeta_beta = app_real(c, "structure", "zeta_beta");
+    sp->u_reduced = app_real(c, "structure", "u_reduced");
+    sp->mach = mach;
+}

@@ -81,6 +81,16 @@ const char *app_string(const aeroserv_case *c, const char *section, const char *
 int app_run_steady(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
                    aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir);
 
+/* Create the deformer of a mesh from [deform] with the given pivot and hinge; the map
+ * names the case keys the pivot and hinge came from, for messages. NULL on error (reported). */
+aeroserv_deformer *app_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, double pivot_x,
+                                       double pivot_y, double hinge_x, double hinge_y, const app_key_map *origin,
+                                       size_t n_origin);
+
+/* The typical-section parameters of [structure] (all but n_dof, which the caller decides),
+ * at Mach number mach. */
+void app_structure_params(const aeroserv_case *c, double mach, aeroserv_structure_params *sp);
+
 int cmd_mesh(const app_options *o);
 int cmd_case(const app_options *o);
 int cmd_closedloop(const app_options *o);

@@ -86,33 +86,12 @@ static const app_key_map flow_keys[] = {
     {"irs_eps = ", "steady", "irs_eps"},
 };
 
-static const app_key_map deform_keys[] = {
-    {"submesh_radius = ", "deform", "submesh_radius"},
-    {"sor_sweeps = ", "deform", "sor_sweeps"},
-    {"sor_omega = ", "deform", "sor_omega"},
-    {"hinge", "structure", "c_beta"},
-};
 
 static void read_structure(const aeroserv_case *c, cl_cfg *g)
 {
     aeroserv_structure_params *sp = &g->sp;
-    aeroserv_structure_params_init(sp);
+    app_structure_params(c, g->mach, sp);
     sp->n_dof = 2; /* the flap is driven by the actuator: flap inertia neglected */
-    sp->a = app_real(c, "structure", "a");
-    sp->x_alpha = app_real(c, "structure", "x_alpha");
-    sp->r_alpha2 = app_real(c, "structure", "r_alpha2");
-    sp->omega_h_ratio = app_real(c, "structure", "omega_h_ratio");
-    sp->mu = app_real(c, "structure", "mu");
-    sp->c_beta = app_real(c, "structure", "c_beta");
-    sp->x_beta = app_real(c, "structure", "x_beta");
-    sp->r_beta2 = app_real(c, "structure", "r_beta2");
-    sp->omega_beta_ratio = app_real(c, "structure", "omega_beta_ratio");
-    sp->eta = app_real(c, "structure", "eta");
-    sp->zeta_h = app_real(c, "structure", "zeta_h");
-    sp->zeta_alpha = app_real(c, "structure", "zeta_alpha");
-    sp->zeta_beta = app_real(c, "structure", "zeta_beta");
-    sp->u_reduced = app_real(c, "structure", "u_reduced");
-    sp->mach = g->mach;
     g->x_ea = 0.5 * (1.0 + sp->a);
     g->x_hinge = 0.5 * (1.0 + sp->c_beta);
 }
@@ -145,25 +124,8 @@ static aeroserv_flow *create_flow(const aeroserv_case *c, const cl_cfg *g)
 
 static aeroserv_deformer *create_deformer(const aeroserv_case *c, const cl_cfg *g)
 {
-    char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = g->mesh;
-    dp.pivot_x = g->x_ea;
-    dp.hinge_x = g->x_hinge;
-    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
-    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
-    dp.sor_omega = app_real(c, "deform", "sor_omega");
-    dp.error_text = err;
-    dp.error_text_size = sizeof err;
-    aeroserv_deformer *d = NULL;
-    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
-    if (st != AEROSERV_OK) {
-        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), deform_keys,
-                           sizeof deform_keys / sizeof deform_keys[0]);
-        return NULL;
-    }
-    return d;
+    static const app_key_map origin[] = {{"hinge", "structure", "c_beta"}};
+    return app_create_deformer(c, g->mesh, g->x_ea, 0.0, g->x_hinge, 0.0, origin, sizeof origin / sizeof origin[0]);
 }
 
 static aeroserv_structure *create_structure(const aeroserv_case *c, const cl_cfg *g)

@@ -59,38 +59,14 @@ static aeroserv_status motion_cb(void *user, int stage, double t, const aeroserv
 }
 
 
-static const app_key_map deform_keys[] = {
-    {"pivot", "motion", "pivot_x"},
-    {"hinge_x = ", "flow", "hinge_x"},
-    {"hinge", "flow", "hinge_x"},
-    {"submesh_radius = ", "deform", "submesh_radius"},
-    {"sor_sweeps = ", "deform", "sor_sweeps"},
-    {"sor_omega = ", "deform", "sor_omega"},
-};
 
 static aeroserv_deformer *create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh)
 {
-    char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = mesh;
-    dp.pivot_x = app_real(c, "motion", "pivot_x");
-    dp.pivot_y = app_real(c, "motion", "pivot_y");
-    dp.hinge_x = app_real(c, "flow", "hinge_x");
-    dp.hinge_y = app_real(c, "flow", "hinge_y");
-    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
-    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
-    dp.sor_omega = app_real(c, "deform", "sor_omega");
-    dp.error_text = err;
-    dp.error_text_size = sizeof err;
-    aeroserv_deformer *d = NULL;
-    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
-    if (st != AEROSERV_OK) {
-        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), deform_keys,
-                           sizeof deform_keys / sizeof deform_keys[0]);
-        return NULL;
-    }
-    return d;
+    static const app_key_map origin[] = {
+        {"pivot", "motion", "pivot_x"}, {"hinge_x = ", "flow", "hinge_x"}, {"hinge", "flow", "hinge_x"}};
+    return app_create_deformer(c, mesh, app_real(c, "motion", "pivot_x"), app_real(c, "motion", "pivot_y"),
+                               app_real(c, "flow", "hinge_x"), app_real(c, "flow", "hinge_y"), origin,
+                               sizeof origin / sizeof origin[0]);
 }
 
 /* Parse [motion] snapshots: comma-separated phases in degrees, [0, 360]. */

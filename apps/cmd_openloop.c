@@ -29,23 +29,8 @@ int ol_config_read(const aeroserv_case *c, ol_config *cfg)
 {
     memset(cfg, 0, sizeof *cfg);
     aeroserv_structure_params *sp = &cfg->sp;
-    aeroserv_structure_params_init(sp);
+    app_structure_params(c, app_real(c, "flow", "mach"), sp);
     sp->n_dof = (int)app_int(c, "structure", "n_dof");
-    sp->a = app_real(c, "structure", "a");
-    sp->x_alpha = app_real(c, "structure", "x_alpha");
-    sp->r_alpha2 = app_real(c, "structure", "r_alpha2");
-    sp->omega_h_ratio = app_real(c, "structure", "omega_h_ratio");
-    sp->mu = app_real(c, "structure", "mu");
-    sp->c_beta = app_real(c, "structure", "c_beta");
-    sp->x_beta = app_real(c, "structure", "x_beta");
-    sp->r_beta2 = app_real(c, "structure", "r_beta2");
-    sp->omega_beta_ratio = app_real(c, "structure", "omega_beta_ratio");
-    sp->eta = app_real(c, "structure", "eta");
-    sp->zeta_h = app_real(c, "structure", "zeta_h");
-    sp->zeta_alpha = app_real(c, "structure", "zeta_alpha");
-    sp->zeta_beta = app_real(c, "structure", "zeta_beta");
-    sp->u_reduced = app_real(c, "structure", "u_reduced");
-    sp->mach = app_real(c, "flow", "mach");
     cfg->x_ea = 0.5 * (1.0 + sp->a);
     cfg->x_hinge = 0.5 * (1.0 + sp->c_beta);
     cfg->dual = strcmp(app_string(c, "openloop", "scheme"), "dual") == 0;
@@ -143,37 +128,11 @@ aeroserv_flow *ol_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh,
     return flow;
 }
 
-static const app_key_map deform_keys[] = {
-    {"pivot", "structure", "a"},
-    {"hinge", "structure", "c_beta"},
-    {"submesh_radius = ", "deform", "submesh_radius"},
-    {"sor_sweeps = ", "deform", "sor_sweeps"},
-    {"sor_omega = ", "deform", "sor_omega"},
-};
 
 aeroserv_deformer *ol_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg)
 {
-    char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = mesh;
-    dp.pivot_x = cfg->x_ea;
-    dp.pivot_y = 0.0;
-    dp.hinge_x = cfg->x_hinge;
-    dp.hinge_y = 0.0;
-    dp.submesh_radius = app_real(c, "deform", "submesh_radius");
-    dp.sor_sweeps = (int)app_int(c, "deform", "sor_sweeps");
-    dp.sor_omega = app_real(c, "deform", "sor_omega");
-    dp.error_text = err;
-    dp.error_text_size = sizeof err;
-    aeroserv_deformer *d = NULL;
-    aeroserv_status st = aeroserv_deformer_create(&dp, &d);
-    if (st != AEROSERV_OK) {
-        app_report_refusal(c, err[0] ? err : aeroserv_strerror(st), deform_keys,
-                           sizeof deform_keys / sizeof deform_keys[0]);
-        return NULL;
-    }
-    return d;
+    static const app_key_map origin[] = {{"pivot", "structure", "a"}, {"hinge", "structure", "c_beta"}};
+    return app_create_deformer(c, mesh, cfg->x_ea, 0.0, cfg->x_hinge, 0.0, origin, sizeof origin / sizeof origin[0]);
 }
 
 void ol_linflutter_section(const ol_config *cfg, aeroserv_linflutter_section *s)
