@@ -186,12 +186,16 @@ void ol_classify(ol_run *r)
     memset(&r->dom, 0, sizeof r->dom);
     r->lco_amp = 0;
     if (r->rows < 8) return;
-    double *y = malloc(r->rows * sizeof *y);
+    /* The identification wants a record of some tens of samples per period: an explicit
+     * run's thousands of steps per period are decimated (every stride-th step). */
+    size_t stride = r->spp > 128 ? (size_t)(r->spp / 64) : 1;
+    size_t n = (r->rows - 1) / stride + 1;
+    double *y = malloc(n * sizeof *y);
     if (!y) return;
-    for (size_t k = 0; k < r->rows; k++) y[k] = r->hist[k * OL_NCOL + OL_ALPHA];
+    for (size_t k = 0; k < n; k++) y[k] = r->hist[k * stride * OL_NCOL + OL_ALPHA];
     /* time in units of 1/omega_alpha: the frequency comes out as omega/omega_alpha */
-    if (aeroserv_identify_classify(y, r->rows, r->dt * r->omega_a, &r->kind, &r->dom, &r->lco_amp, NULL) ==
-        AEROSERV_OK)
+    if (n >= 8 && aeroserv_identify_classify(y, n, (double)stride * r->dt * r->omega_a, &r->kind, &r->dom,
+                                             &r->lco_amp, NULL) == AEROSERV_OK)
         r->classified = 1;
     free(y);
 }
