@@ -10,6 +10,8 @@
 
 #include "aeroserv/version.h"
 
+const double aeroserv__rk5_alpha[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
+
 const char *aeroserv_strerror(aeroserv_status status)
 {
     switch (status) {

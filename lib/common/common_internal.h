@@ -14,6 +14,10 @@
 #  define AEROSERV__PRINTF(f, a)
 #endif
 
+/* Coefficients of the five-stage Runge-Kutta scheme of the flow solver, the coupled solver
+ * and the structure (the paper's Eq. 14): 1/4, 1/6, 3/8, 1/2, 1. */
+extern const double aeroserv__rk5_alpha[5];
+
 /* Error/log state embedded in every handle (and used on the stack by create calls). */
 typedef struct aeroserv__err {
     aeroserv_status status;              /* status of the latest failure */

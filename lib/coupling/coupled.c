@@ -11,8 +11,6 @@
 #include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
 
-static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
-
 void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
 {
     if (!p) return;
@@ -190,8 +188,8 @@ static aeroserv_status explicit_stage(void *user, int stage, double t, const aer
     loads_of(f, &sl);
     double d[6];
     aeroserv_structure_get_derivative(c->st, c->xsk, &sl, NULL, d);
-    for (int i = 0; i < m; i++) c->xsk[i] = c->xs0[i] + RK_ALPHA[k] * c->dt * d[i];
-    double beta2 = c->beta0 + RK_ALPHA[k] * (c->beta1 - c->beta0);
+    for (int i = 0; i < m; i++) c->xsk[i] = c->xs0[i] + aeroserv__rk5_alpha[k] * c->dt * d[i];
+    double beta2 = c->beta0 + aeroserv__rk5_alpha[k] * (c->beta1 - c->beta0);
     return place(c, c->xsk, beta2, x, y);
 }
 

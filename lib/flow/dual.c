@@ -8,8 +8,6 @@
 
 #include "flow_internal.h"
 
-static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
-
 void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
 {
     if (!o) return;
@@ -39,21 +37,6 @@ static void unsteady_residual(aeroserv_flow *f, double dt, double a, double b, d
     }
 }
 
-static double rms_rho(const aeroserv_flow *f)
-{
-    double s = 0;
-    for (size_t i = 0; i < f->nn; i++) {
-        double r = f->res[0][i] / f->vol[i];
-        s += r * r;
-    }
-    return sqrt(s / (double)f->nn);
-}
-
-static void copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n)
-{
-    for (int c = 0; c < AEROSERV__NV; c++) memcpy(dst[c], src[c], n * sizeof(double));
-}
-
 aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_flow_motion_fn motion, void *user,
                                         const aeroserv_flow_dual_opts *opts, aeroserv_flow_dual_report *rep)
 {
@@ -72,8 +55,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d)",
                               o.max_inner, o.orders, o.cfl, o.omega, o.scheme);
-    aeroserv_status st = aeroserv__flow_lusgs_alloc(f);
-    if (st != AEROSERV_OK) return st;
+    aeroserv_status st = AEROSERV_OK;
     const size_t nn = f->nn;
     /* BDF2 only with an equal previous step */
     const int bdf2 = f->dt_prev > 0 && fabs(f->dt_prev - dt) <= 1e-12 * dt;
@@ -83,7 +65,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
         f->moving = 0;
     }
-    copy_state(f->w0, f->w, nn);
+    aeroserv__flow_copy_state(f->w0, f->w, nn);
     memcpy(f->x0, f->x, nn * sizeof(double));
     memcpy(f->y0, f->y, nn * sizeof(double));
     memcpy(f->vol0, f->vol, nn * sizeof(double));
@@ -152,7 +134,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
             aeroserv__flow_dissipation(f, f->w, inv_tau);
             aeroserv__flow_residual(f, f->w, inv_tau);
             unsteady_residual(f, dt, ca, cb, cc, grid_terms);
-            double res = rms_rho(f);
+            double res = aeroserv__flow_rms_density(f);
             if (it == 1) res0 = res > 0 ? res : 1e-300;
             r.inner = it;
             r.orders = res > 0 ? log10(res0 / res) : 20.0;
@@ -164,7 +146,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
             aeroserv__flow_lusgs_update(f, o.cfl, o.omega, ca / dt);
         } else {
             /* RK5 in pseudo time, the physical time term treated point-implicitly */
-            copy_state(f->dw, f->w, nn); /* dw (unused by RK): w at the start of the inner step */
+            aeroserv__flow_copy_state(f->dw, f->w, nn); /* dw (unused by RK): w at the start of the inner step */
             for (int k = 0; k < 5; k++) {
                 aeroserv__flow_primitives(f, f->w);
                 if (k < 2) aeroserv__flow_dissipation(f, f->w, inv_tau);
@@ -173,7 +155,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
                 aeroserv__flow_residual(f, f->w, inv_tau);
                 unsteady_residual(f, dt, ca, cb, cc, grid_terms);
                 if (k == 0) {
-                    double res = rms_rho(f);
+                    double res = aeroserv__flow_rms_density(f);
                     if (it == 1) res0 = res > 0 ? res : 1e-300;
                     r.inner = it;
                     r.orders = res > 0 ? log10(res0 / res) : 20.0;
@@ -183,7 +165,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
                     double *w = f->w[q];
                     const double *ws = f->dw[q], *R = f->res[q];
                     for (size_t i = 0; i < nn; i++) {
-                        double at = RK_ALPHA[k] * f->dtl[i];
+                        double at = aeroserv__rk5_alpha[k] * f->dtl[i];
                         w[i] = ws[i] - at * R[i] / (f->vol[i] * (1.0 + at * ca / dt));
                     }
                 }
@@ -191,7 +173,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
             if (it > 1 && r.orders >= o.orders) {
                 r.converged = 1;
                 r.inner = it - 1;
-                copy_state(f->w, f->dw, nn);
+                aeroserv__flow_copy_state(f->w, f->dw, nn);
                 break;
             }
         }
@@ -202,7 +184,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         }
     }
     /* shift the time levels */
-    copy_state(f->wm1, f->w0, nn);
+    aeroserv__flow_copy_state(f->wm1, f->w0, nn);
     memcpy(f->volm1, f->vol0, nn * sizeof(double));
     memcpy(f->se_prev, f->se_now, f->ne * sizeof(double));
     memcpy(f->sw_prev_wall, f->sw_now_wall, f->wall.n * sizeof(double));
@@ -212,7 +194,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     if (rep) *rep = r;
     return AEROSERV_OK;
 restore:
-    copy_state(f->w, f->w0, nn);
+    aeroserv__flow_copy_state(f->w, f->w0, nn);
     memcpy(f->x, f->x0, nn * sizeof(double));
     memcpy(f->y, f->y0, nn * sizeof(double));
     memcpy(f->vol, f->vol0, nn * sizeof(double));

@@ -8,8 +8,6 @@
 
 #define PI 3.14159265358979323846
 
-static const double RK_ALPHA[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
-
 void aeroserv_flow_params_init(aeroserv_flow_params *p)
 {
     if (!p) return;
@@ -66,7 +64,6 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     free(f->lam);
     free(f->dtl);
     free(f->nnb);
-    free(f->cell_edge);
     free(f->bf_kind);
     free(f->bf_slot);
     free(f->xi);
@@ -133,12 +130,6 @@ static void static_metrics(aeroserv_flow *f)
         goto fail;                                      \
     } while (0)
 
-static int cmp_u64(const void *a, const void *b)
-{
-    unsigned long long x = *(const unsigned long long *)a, y = *(const unsigned long long *)b;
-    return (x > y) - (x < y);
-}
-
 aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flow **out)
 {
     aeroserv__err e;
@@ -150,7 +141,6 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     aeroserv__err_init(&e, p->log, p->log_user);
     aeroserv_status status = AEROSERV_OK;
     aeroserv_flow *f = NULL;
-    unsigned long long *keys = NULL;
     const aeroserv_mesh *m = p->mesh;
     if (!m) FAILP(AEROSERV_ERR_INVALID_ARG, "flow: no mesh given");
     if (!(isfinite(p->mach) && p->mach > 0 && p->mach < 5))
@@ -233,32 +223,18 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     ok &= (f->se_prev = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->se_now = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->nnb = aeroserv__calloc_array(nn, sizeof(int))) != NULL;
-    ok &= (f->cell_edge = aeroserv__malloc_array(4 * f->nc, sizeof(int))) != NULL;
     ok &= (f->bf_kind = aeroserv__malloc_array(f->nbf, sizeof(int))) != NULL;
     ok &= (f->bf_slot = aeroserv__malloc_array(2 * f->nbf, sizeof(int))) != NULL;
     ok &= (f->flap_face = aeroserv__calloc_array(f->nbf, 1)) != NULL;
-    ok &= (keys = aeroserv__malloc_array(ne, sizeof *keys)) != NULL;
     if (!ok) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
     memcpy(f->xi, m->x, nn * sizeof(double));
     memcpy(f->yi, m->y, nn * sizeof(double));
     memcpy(f->x, m->x, nn * sizeof(double));
     memcpy(f->y, m->y, nn * sizeof(double));
-    /* cell -> edge map (edges are sorted by (i, j)) */
+    f->cell_edge = m->cell_edge;
     for (size_t k = 0; k < ne; k++) {
-        keys[k] = ((unsigned long long)(unsigned)f->edge[2 * k] << 32) | (unsigned)f->edge[2 * k + 1];
         f->nnb[f->edge[2 * k]]++;
         f->nnb[f->edge[2 * k + 1]]++;
-    }
-    for (size_t c = 0; c < f->nc; c++) {
-        const int *cn = f->cell_nodes + 4 * c;
-        int nv = f->cell_type[c] == AEROSERV_CELL_QUAD ? 4 : 3;
-        for (int v = 0; v < 4; v++) f->cell_edge[4 * c + (size_t)v] = -1;
-        for (int v = 0; v < nv; v++) {
-            int a = cn[v], b = cn[(v + 1) % nv];
-            unsigned long long key = ((unsigned long long)(unsigned)(a < b ? a : b) << 32) | (unsigned)(a < b ? b : a);
-            unsigned long long *hit = bsearch(&key, keys, ne, sizeof *keys, cmp_u64);
-            f->cell_edge[4 * c + (size_t)v] = (int)(hit - keys);
-        }
     }
     /* boundary node lists per kind */
     {
@@ -311,14 +287,11 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
         if (!ok) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
         if (aeroserv__flow_lusgs_alloc(f) != AEROSERV_OK) FAILP(AEROSERV_ERR_NO_MEMORY, "flow: out of memory");
     }
-    free(keys);
-    keys = NULL;
     static_metrics(f);
     set_freestream(f);
     *out = f;
     return AEROSERV_OK;
 fail:
-    free(keys);
     aeroserv_flow_destroy(f);
     aeroserv__export_error(&e, p ? p->error_text : NULL, p ? p->error_text_size : 0);
     return status;
@@ -337,11 +310,6 @@ aeroserv_status aeroserv_flow_reset(aeroserv_flow *f)
     return AEROSERV_OK;
 }
 
-static void copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n)
-{
-    for (int c = 0; c < AEROSERV__NV; c++) memcpy(dst[c], src[c], n * sizeof(double));
-}
-
 /* Implicit residual smoothing: Jacobi sweeps of (1 + eps n_i) R~_i - eps sum_j R~_j = R_i. */
 static void smooth_residual(aeroserv_flow *f)
 {
@@ -350,7 +318,7 @@ static void smooth_residual(aeroserv_flow *f)
     const size_t nn = f->nn, ne = f->ne;
     double *acc = f->lap[0]; /* scratch: the Laplacians are not needed any more */
     for (int c = 0; c < AEROSERV__NV; c++) {
-        double *r = f->res[c], *r0 = f->dis[c] == NULL ? NULL : f->tmp[c];
+        double *r = f->res[c], *r0 = f->tmp[c]; /* tmp: the unsmoothed residual */
         memcpy(r0, r, nn * sizeof(double));
         for (int s = 0; s < f->irs_sweeps; s++) {
             memset(acc, 0, nn * sizeof(double));
@@ -364,16 +332,6 @@ static void smooth_residual(aeroserv_flow *f)
     }
 }
 
-static double rms_density_residual(const aeroserv_flow *f)
-{
-    double s = 0;
-    for (size_t i = 0; i < f->nn; i++) {
-        double r = f->res[0][i] / f->vol[i];
-        s += r * r;
-    }
-    return sqrt(s / (double)f->nn);
-}
-
 aeroserv_status aeroserv_flow_get_residual(aeroserv_flow *f, double *rms)
 {
     if (!f || !rms) return AEROSERV_ERR_INVALID_ARG;
@@ -381,7 +339,7 @@ aeroserv_status aeroserv_flow_get_residual(aeroserv_flow *f, double *rms)
     aeroserv__flow_primitives(f, f->w);
     aeroserv__flow_dissipation(f, f->w, 0.0);
     aeroserv__flow_residual(f, f->w, 0.0);
-    *rms = rms_density_residual(f);
+    *rms = aeroserv__flow_rms_density(f);
     return AEROSERV_OK;
 }
 
@@ -428,26 +386,24 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
                                   "steady: LU-SGS needs 0 < cfl_start <= cfl_max, cfl_growth >= 1, 1 <= omega <= 4 "
                                   "(got %g, %g, %g, %g)",
                                   o.cfl_start, o.cfl_max, o.cfl_growth, o.omega);
-        aeroserv_status ast = aeroserv__flow_lusgs_alloc(f);
-        if (ast != AEROSERV_OK) return ast;
     } else if (o.scheme != AEROSERV_STEADY_RK5) {
         return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "steady: unknown scheme %d", o.scheme);
     }
     double cfl = o.cfl_start;
     int retries = 0;
     for (int it = 1; it <= o.max_iter; it++) {
-        copy_state(f->w0, f->w, f->nn);
+        aeroserv__flow_copy_state(f->w0, f->w, f->nn);
         if (implicit) {
             aeroserv__flow_primitives(f, f->w);
             aeroserv__flow_dissipation(f, f->w, 0.0);
             aeroserv__flow_residual(f, f->w, 0.0);
-            double res = rms_density_residual(f);
+            double res = aeroserv__flow_rms_density(f);
             if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
             r.residual = res;
             aeroserv__flow_lusgs_update(f, cfl, o.omega, 0.0);
             if (aeroserv__flow_find_bad(f, f->w) >= 0 && retries < 8) {
                 /* back off: restore and retry with a smaller CFL number */
-                copy_state(f->w, f->w0, f->nn);
+                aeroserv__flow_copy_state(f->w, f->w0, f->nn);
                 cfl = cfl / 4 > 0.5 ? cfl / 4 : 0.5;
                 retries++;
                 it--;
@@ -462,12 +418,12 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
                 for (size_t i = 0; i < f->nn; i++) f->dtl[i] = f->cfl * f->vol[i] / f->lam[i];
             aeroserv__flow_residual(f, f->w, 0.0);
             if (k == 0) {
-                double res = rms_density_residual(f);
+                double res = aeroserv__flow_rms_density(f);
                 if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
                 r.residual = res;
             }
             smooth_residual(f);
-            const double ak = RK_ALPHA[k];
+            const double ak = aeroserv__rk5_alpha[k];
             for (int c = 0; c < AEROSERV__NV; c++) {
                 double *w = f->w[c];
                 const double *w0 = f->w0[c], *R = f->res[c];
@@ -477,7 +433,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
         long bad = aeroserv__flow_find_bad(f, f->w);
         if (bad >= 0) {
             aeroserv_status bst = aeroserv__flow_breakdown(f, bad, f->w);
-            copy_state(f->w, f->w0, f->nn);
+            aeroserv__flow_copy_state(f->w, f->w0, f->nn);
             r.iterations = it;
             if (rep) *rep = r;
             return bst;
@@ -522,13 +478,13 @@ aeroserv_status aeroserv_flow_step(aeroserv_flow *f, double dt, aeroserv_flow_mo
     if (!(isfinite(dt) && dt > 0)) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "step: dt = %g: must be > 0", dt);
     const size_t nn = f->nn;
     if (!motion && f->moving) static_metrics(f);
-    copy_state(f->w0, f->w, nn);
+    aeroserv__flow_copy_state(f->w0, f->w, nn);
     memcpy(f->x0, f->x, nn * sizeof(double));
     memcpy(f->y0, f->y, nn * sizeof(double));
     memcpy(f->vol0, f->vol, nn * sizeof(double));
     aeroserv_status st = AEROSERV_OK;
     for (int k = 0; k < 5; k++) {
-        const double ak = RK_ALPHA[k], tau = ak * dt;
+        const double ak = aeroserv__rk5_alpha[k], tau = ak * dt;
         double inv_tau = 0.0;
         if (motion) {
             memcpy(f->xs, f->x, nn * sizeof(double));
@@ -577,7 +533,7 @@ aeroserv_status aeroserv_flow_step(aeroserv_flow *f, double dt, aeroserv_flow_mo
     f->dt_prev = 0; /* an explicit step breaks the BDF2 history */
     return AEROSERV_OK;
 restore:
-    copy_state(f->w, f->w0, nn);
+    aeroserv__flow_copy_state(f->w, f->w0, nn);
     memcpy(f->x, f->x0, nn * sizeof(double));
     memcpy(f->y, f->y0, nn * sizeof(double));
     memcpy(f->vol, f->vol0, nn * sizeof(double));

@@ -39,7 +39,7 @@ struct aeroserv_flow {
     /* topology */
     const int *edge;                 /* 2 per edge (mesh's) */
     const int *cell_nodes, *cell_type;
-    int *cell_edge;                  /* 4 per cell: edge index of side v (v, v+1) */
+    const int *cell_edge;            /* 4 per cell: edge index of side v (v, v+1) (mesh's) */
     const int *bf_nodes;
     int *bf_kind;                    /* aeroserv_bc of each boundary face */
     int *bf_slot;                    /* 2 per face: index in the kind's bnodes list */
@@ -73,6 +73,9 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
 /* Convective residual minus dissipation into f->res (rate form); grid terms (area form)
  * into f->tmp when inv_tau > 0 (moving grid). */
 void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
+/* Copy a state; RMS of the density residual f->res[0] / V. */
+void aeroserv__flow_copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n);
+double aeroserv__flow_rms_density(const aeroserv_flow *f);
 /* Check the state: 0 if physical, else the first bad node. */
 long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV]);
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *const w[AEROSERV__NV]);

@@ -238,3 +238,18 @@ aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long i, double *const
                           "p = %.6g; the last good state is kept",
                           f->time, i, f->x[i], f->y[i], r, mx / r, my / r, p);
 }
+
+void aeroserv__flow_copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n)
+{
+    for (int c = 0; c < AEROSERV__NV; c++) memcpy(dst[c], src[c], n * sizeof(double));
+}
+
+double aeroserv__flow_rms_density(const aeroserv_flow *f)
+{
+    double s = 0;
+    for (size_t i = 0; i < f->nn; i++) {
+        double r = f->res[0][i] / f->vol[i];
+        s += r * r;
+    }
+    return sqrt(s / (double)f->nn);
+}

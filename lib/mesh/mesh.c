@@ -356,6 +356,7 @@ void aeroserv_mesh_destroy(aeroserv_mesh *m)
     free(m->cell_type);
     free(m->cell_nodes);
     free(m->edge);
+    free(m->cell_edge);
     free(m->enx);
     free(m->eny);
     free(m->vol);
@@ -543,12 +544,13 @@ aeroserv_status aeroserv__mesh_build(aeroserv__err *e, aeroserv__rawmesh *r,
         else m->ntri++;
     }
     m->edge = aeroserv__malloc_array(2 * ne, sizeof *m->edge);
+    m->cell_edge = aeroserv__malloc_array(4 * m->nc, sizeof *m->cell_edge);
     m->enx = aeroserv__calloc_array(ne, sizeof *m->enx);
     m->eny = aeroserv__calloc_array(ne, sizeof *m->eny);
     m->vol = aeroserv__calloc_array(m->nn, sizeof *m->vol);
     ecount = aeroserv__calloc_array(ne, sizeof *ecount);
     cell_of_edge = aeroserv__malloc_array(ne, sizeof *cell_of_edge);
-    if (!m->edge || !m->enx || !m->eny || !m->vol || !ecount || !cell_of_edge) {
+    if (!m->edge || !m->cell_edge || !m->enx || !m->eny || !m->vol || !ecount || !cell_of_edge) {
         st = aeroserv__fail(e, AEROSERV_ERR_NO_MEMORY, "mesh: out of memory");
         goto fail;
     }
@@ -562,6 +564,7 @@ aeroserv_status aeroserv__mesh_build(aeroserv__err *e, aeroserv__rawmesh *r,
         const int *cn = m->cell_nodes + 4 * c;
         int nv = cell_nv(m->cell_type[c]);
         double lx[4], ly[4], gx = 0, gy = 0;
+        m->cell_edge[4 * c + 3] = -1;
         for (int v = 0; v < nv; v++) {
             lx[v] = m->x[cn[v]] - m->x[cn[0]];
             ly[v] = m->y[cn[v]] - m->y[cn[0]];
@@ -576,6 +579,7 @@ aeroserv_status aeroserv__mesh_build(aeroserv__err *e, aeroserv__rawmesh *r,
             double mx = 0.5 * (lx[v] + lx[vb]), my = 0.5 * (ly[v] + ly[vb]);
             double tx = gx - mx, ty = gy - my;
             long k = find_edge(keys, ne, edge_key(a, b));
+            m->cell_edge[4 * c + (size_t)v] = (int)k;
             double sgn = a < b ? 1.0 : -1.0;
             m->enx[k] += sgn * ty;
             m->eny[k] -= sgn * tx;

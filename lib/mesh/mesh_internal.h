@@ -47,6 +47,7 @@ struct aeroserv_mesh {
     int *cell_type;         /* per cell */
     int *cell_nodes;        /* 4 per cell, CCW, -1 pad */
     int *edge;              /* 2 per edge, i < j, sorted */
+    int *cell_edge;         /* 4 per cell: edge of side (v, v+1), -1 pad */
     double *enx, *eny;      /* dual-face normal of each edge, i -> j */
     double *vol;            /* median-dual area per node */
     int *bf_nodes;          /* 2 per boundary face, domain on the left */

@@ -212,14 +212,13 @@ aeroserv_status aeroserv_structure_step(const aeroserv_structure *s, double *x, 
                                         const aeroserv_structure_loads *L)
 {
     if (!s || !x || !(dt > 0)) return AEROSERV_ERR_INVALID_ARG;
-    static const double alpha[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
     int m = 2 * s->n;
     double x0[6], xk[6], d[6];
     memcpy(x0, x, (size_t)m * sizeof *x);
     memcpy(xk, x, (size_t)m * sizeof *x);
     for (int k = 0; k < 5; k++) {
         aeroserv_structure_get_derivative(s, xk, L, NULL, d);
-        for (int i = 0; i < m; i++) xk[i] = x0[i] + alpha[k] * dt * d[i];
+        for (int i = 0; i < m; i++) xk[i] = x0[i] + aeroserv__rk5_alpha[k] * dt * d[i];
     }
     memcpy(x, xk, (size_t)m * sizeof *x);
     return AEROSERV_OK;
