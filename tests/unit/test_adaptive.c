@@ -15,90 +15,36 @@
 #include "aeroserv/aeroserv.h"
 
 #define PI 3.14159265358979323846
+#include "coupled_rig.h"
 #define DEG (PI / 180.0)
 
-typedef struct rig {
-    aeroserv_airfoil *af;
-    aeroserv_mesh *m;
-    aeroserv_flow *f;
-    aeroserv_structure *s;
-    aeroserv_deformer *d;
-    aeroserv_coupled *c;
-    double wa, dt;
-} rig;
 
 /* The Fig. 12 section (2 DOF, flap driven) at M 0.85, U 3, on a coarse mesh; dual time
  * with steps_per_sample steps per default sampling time 0.4 pi / omega_alpha. */
 static void rig_make(rig *r, int steady, int n_dof, int steps_per_sample)
 {
-    memset(r, 0, sizeof *r);
-    aeroserv_airfoil_params ap;
-    aeroserv_airfoil_params_init(&ap);
-    ap.name = "NACA64A006";
-    assert_int_equal(aeroserv_airfoil_create(&ap, &r->af), AEROSERV_OK);
-    aeroserv_mesh_gen_params gp;
-    aeroserv_mesh_gen_params_init(&gp);
-    gp.airfoil = r->af;
-    gp.n_surface = 48;
-    gp.n_layers = 12;
-    gp.first_height = 0.02;
-    assert_int_equal(aeroserv_mesh_create_generated(&gp, &r->m), AEROSERV_OK);
-    aeroserv_flow_params fp;
-    aeroserv_flow_params_init(&fp);
-    fp.mesh = r->m;
-    fp.mach = 0.85;
-    fp.moment_x = 0.4;
-    fp.hinge_x = 0.75;
-    assert_int_equal(aeroserv_flow_create(&fp, &r->f), AEROSERV_OK);
-    if (steady) {
-        aeroserv_flow_steady_opts so;
-        aeroserv_flow_steady_opts_init(&so);
-        so.orders = 6;
-        aeroserv_status st = aeroserv_flow_solve_steady(r->f, &so, NULL);
-        assert_true(st == AEROSERV_OK || st == AEROSERV_ERR_NOT_CONVERGED);
-    }
-    aeroserv_structure_params sp;
-    aeroserv_structure_params_init(&sp);
-    sp.n_dof = n_dof;
-    sp.a = -0.2;
-    sp.x_alpha = 0.2;
-    sp.r_alpha2 = 0.3025;
-    sp.omega_h_ratio = 0.3;
-    sp.mu = 50;
-    sp.mach = 0.85;
-    sp.u_reduced = 3.0;
-    assert_int_equal(aeroserv_structure_create(&sp, &r->s), AEROSERV_OK);
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = r->m;
-    dp.pivot_x = 0.4;
-    dp.hinge_x = 0.75;
-    assert_int_equal(aeroserv_deformer_create(&dp, &r->d), AEROSERV_OK);
-    r->wa = aeroserv_structure_get_omega_alpha(r->s);
-    r->dt = 0.4 * PI / r->wa / steps_per_sample;
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
-    cp.flow = r->f;
-    cp.structure = r->s;
-    cp.deformer = r->d;
-    cp.scheme = AEROSERV_COUPLED_DUAL;
-    cp.dt = r->dt;
-    cp.pivot_x = 0.4;
-    cp.hinge_x = 0.75;
-    cp.dual_max_inner = 40;
-    cp.dual_orders = 2.5;
-    assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
+    rig_spec p;
+    rig_spec_init(&p);
+    p.airfoil = "NACA64A006";
+    p.n_surface = 48;
+    p.n_layers = 12;
+    p.first_height = 0.02;
+    p.mach = 0.85;
+    p.steady_orders = steady ? 6 : 0;
+    p.sp.n_dof = n_dof;
+    p.sp.a = -0.2;
+    p.sp.x_alpha = 0.2;
+    p.sp.r_alpha2 = 0.3025;
+    p.sp.omega_h_ratio = 0.3;
+    p.sp.mu = 50;
+    p.sp.u_reduced = 3.0;
+    p.scheme = AEROSERV_COUPLED_DUAL;
+    p.steps_per_period = 5.0 * steps_per_sample; /* T_e = 0.4 pi / omega_alpha = period / 5 */
+    p.dual_max_inner = 40;
+    p.dual_orders = 2.5;
+    rig_make_spec(r, &p);
 }
 
-static void rig_free(rig *r)
-{
-    aeroserv_coupled_destroy(r->c);
-    aeroserv_deformer_destroy(r->d);
-    aeroserv_structure_destroy(r->s);
-    aeroserv_flow_destroy(r->f);
-    aeroserv_mesh_destroy(r->m);
-    aeroserv_airfoil_destroy(r->af);
-}
 
 typedef struct logbuf {
     char text[2048];

@@ -18,20 +18,10 @@
 #include "aeroserv/checkpoint.h"
 
 #define PI 3.14159265358979323846
+#include "coupled_rig.h"
 #define N_STEPS 12
 #define CKP_STEP 6
 
-typedef struct rig {
-    aeroserv_airfoil *af;
-    aeroserv_mesh *m;
-    aeroserv_flow *f;
-    aeroserv_structure *s;
-    aeroserv_deformer *d;
-    aeroserv_coupled *c;
-    double wa, dt;
-    size_t nn;
-    int ndof;
-} rig;
 
 /* What the application keeps in the user blob. */
 typedef struct app_blob {
@@ -45,75 +35,20 @@ typedef struct app_blob {
  * restart side: everything is overwritten by the checkpoint, which this checks too). */
 static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, double dt)
 {
-    memset(r, 0, sizeof *r);
-    r->ndof = ndof;
-    aeroserv_airfoil_params ap;
-    aeroserv_airfoil_params_init(&ap);
-    ap.name = "NACA0012";
-    assert_int_equal(aeroserv_airfoil_create(&ap, &r->af), AEROSERV_OK);
-    aeroserv_mesh_gen_params gp;
-    aeroserv_mesh_gen_params_init(&gp);
-    gp.airfoil = r->af;
-    gp.n_surface = n_surface;
-    gp.n_layers = 12;
-    gp.first_height = 0.01;
-    assert_int_equal(aeroserv_mesh_create_generated(&gp, &r->m), AEROSERV_OK);
-    aeroserv_mesh_counts mc;
-    assert_int_equal(aeroserv_mesh_get_counts(r->m, &mc), AEROSERV_OK);
-    r->nn = mc.n_nodes;
-    aeroserv_flow_params fp;
-    aeroserv_flow_params_init(&fp);
-    fp.mesh = r->m;
-    fp.mach = 0.5;
-    fp.moment_x = 0.4;
-    assert_int_equal(aeroserv_flow_create(&fp, &r->f), AEROSERV_OK);
-    if (steady) {
-        aeroserv_flow_steady_opts so;
-        aeroserv_flow_steady_opts_init(&so);
-        so.orders = 5;
-        so.max_iter = 2000;
-        aeroserv_status st = aeroserv_flow_solve_steady(r->f, &so, NULL);
-        assert_true(st == AEROSERV_OK || st == AEROSERV_ERR_NOT_CONVERGED);
-    }
-    aeroserv_structure_params sp;
-    aeroserv_structure_params_init(&sp);
-    sp.n_dof = ndof;
-    sp.mach = 0.5;
-    sp.u_reduced = 3.0;
-    assert_int_equal(aeroserv_structure_create(&sp, &r->s), AEROSERV_OK);
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = r->m;
-    dp.pivot_x = 0.4;
-    assert_int_equal(aeroserv_deformer_create(&dp, &r->d), AEROSERV_OK);
-    r->wa = aeroserv_structure_get_omega_alpha(r->s);
-    if (dt > 0)
-        r->dt = dt;
-    else if (scheme == AEROSERV_COUPLED_DUAL)
-        r->dt = 2 * PI / r->wa / 40;
-    else
-        assert_int_equal(aeroserv_flow_get_stable_dt(r->f, &r->dt), AEROSERV_OK);
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
-    cp.flow = r->f;
-    cp.structure = r->s;
-    cp.deformer = r->d;
-    cp.scheme = scheme;
-    cp.dt = r->dt;
-    cp.pivot_x = 0.4;
-    cp.dual_max_inner = 20;
-    assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
+    rig_spec p;
+    rig_spec_init(&p);
+    p.n_surface = n_surface;
+    p.n_layers = 12;
+    p.steady_orders = steady ? 5 : 0;
+    p.steady_max_iter = 2000;
+    p.sp.n_dof = ndof;
+    p.scheme = scheme;
+    p.dt = dt;
+    p.steps_per_period = scheme == AEROSERV_COUPLED_DUAL ? 40 : 0;
+    p.dual_max_inner = 20;
+    rig_make_spec(r, &p);
 }
 
-static void rig_free(rig *r)
-{
-    aeroserv_coupled_destroy(r->c);
-    aeroserv_deformer_destroy(r->d);
-    aeroserv_structure_destroy(r->s);
-    aeroserv_flow_destroy(r->f);
-    aeroserv_mesh_destroy(r->m);
-    aeroserv_airfoil_destroy(r->af);
-}
 
 /* Plunge-velocity impulse (and a flap-velocity one with 3 DOF). */
 static void kick(rig *r)

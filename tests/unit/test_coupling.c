@@ -13,82 +13,27 @@
 #include "aeroserv/aeroserv.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/deform.h"
+#include "coupled_rig.h"
 
 #define PI 3.14159265358979323846
 
-typedef struct rig {
-    aeroserv_airfoil *af;
-    aeroserv_mesh *m;
-    aeroserv_flow *f;
-    aeroserv_structure *s;
-    aeroserv_deformer *d;
-    aeroserv_coupled *c;
-    double wa;
-} rig;
 
 static void rig_make(rig *r, double mach, double u, int scheme, double dt_per_period)
 {
-    memset(r, 0, sizeof *r);
-    aeroserv_airfoil_params ap;
-    aeroserv_airfoil_params_init(&ap);
-    ap.name = "NACA0012";
-    assert_int_equal(aeroserv_airfoil_create(&ap, &r->af), AEROSERV_OK);
-    aeroserv_mesh_gen_params gp;
-    aeroserv_mesh_gen_params_init(&gp);
-    gp.airfoil = r->af;
-    gp.n_surface = 64;
-    gp.n_layers = 16;
-    gp.first_height = 0.008;
-    assert_int_equal(aeroserv_mesh_create_generated(&gp, &r->m), AEROSERV_OK);
-    aeroserv_flow_params fp;
-    aeroserv_flow_params_init(&fp);
-    fp.mesh = r->m;
-    fp.mach = mach;
-    fp.moment_x = 0.4;
-    assert_int_equal(aeroserv_flow_create(&fp, &r->f), AEROSERV_OK);
-    aeroserv_flow_steady_opts so;
-    aeroserv_flow_steady_opts_init(&so);
-    so.orders = 9;
-    assert_int_equal(aeroserv_flow_solve_steady(r->f, &so, NULL), AEROSERV_OK);
-    aeroserv_structure_params sp;
-    aeroserv_structure_params_init(&sp);
-    sp.n_dof = 2;
-    sp.mach = mach;
-    sp.u_reduced = u;
-    assert_int_equal(aeroserv_structure_create(&sp, &r->s), AEROSERV_OK);
-    aeroserv_deformer_params dp;
-    aeroserv_deformer_params_init(&dp);
-    dp.mesh = r->m;
-    dp.pivot_x = 0.4;
-    assert_int_equal(aeroserv_deformer_create(&dp, &r->d), AEROSERV_OK);
-    r->wa = aeroserv_structure_get_omega_alpha(r->s);
-    double dt;
-    if (dt_per_period > 0)
-        dt = 2 * PI / r->wa / dt_per_period;
-    else
-        assert_int_equal(aeroserv_flow_get_stable_dt(r->f, &dt), AEROSERV_OK);
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
-    cp.flow = r->f;
-    cp.structure = r->s;
-    cp.deformer = r->d;
-    cp.scheme = scheme;
-    cp.dt = dt;
-    cp.pivot_x = 0.4;
-    cp.dual_max_inner = 400;
-    cp.dual_orders = 4;
-    assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
+    rig_spec p;
+    rig_spec_init(&p);
+    p.first_height = 0.008;
+    p.mach = mach;
+    p.steady_orders = 9;
+    p.steady_must_converge = 1;
+    p.sp.u_reduced = u;
+    p.scheme = scheme;
+    p.steps_per_period = dt_per_period;
+    p.dual_max_inner = 400;
+    p.dual_orders = 4;
+    rig_make_spec(r, &p);
 }
 
-static void rig_free(rig *r)
-{
-    aeroserv_coupled_destroy(r->c);
-    aeroserv_deformer_destroy(r->d);
-    aeroserv_structure_destroy(r->s);
-    aeroserv_flow_destroy(r->f);
-    aeroserv_mesh_destroy(r->m);
-    aeroserv_airfoil_destroy(r->af);
-}
 
 static void test_rest_stays_at_rest(void **state)
 {
