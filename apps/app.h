@@ -83,6 +83,13 @@ const char *app_string(const aeroserv_case *c, const char *section, const char *
 int app_run_steady(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
                    aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir);
 
+/* The same, calling tick(tick_user) at every progress report of the solver (every
+ * [steady] progress interval of iterations; aeroserv flutter's rank 0 serves the other
+ * MPI ranks from there). */
+int app_run_steady_tick(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
+                        aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir,
+                        void (*tick)(void *), void *tick_user);
+
 /* Create the deformer of a mesh from [deform] with the given pivot and hinge; the map
  * names the case keys the pivot and hinge came from, for messages. NULL on error (reported). */
 aeroserv_deformer *app_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, double pivot_x,

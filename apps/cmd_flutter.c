@@ -1,8 +1,8 @@
 /* aeroserv flutter: the flutter boundary U_f(M) in the time domain, as the paper found its
  * Fig. 10: for each Mach number, open-loop runs bracket the reduced velocity and shrink the bracket (false position on the damping ratio, else bisection);
  * every finished run is appended to flutter_runs.csv, so an interrupted search resumes.
- * Under mpirun the Mach numbers are spread over the ranks (a work queue held by rank 0,
- * which searches too); --shard i/n does every n-th Mach number, --merge joins the shards. */
+ * Under mpirun the runs are spread over the ranks one at a time (a work queue held by
+ * rank 0, which runs too); --shard i/n does every n-th Mach number, --merge joins the shards. */
 #include <dirent.h>
 #include <errno.h>
 #include <math.h>
@@ -26,6 +26,7 @@
 typedef struct fl_run {
     char mach[32], u[32];          /* "%.17g" of the inputs: the resume key with the signature */
     int unstable;                  /* 0 stable, 1 unstable, -1 failed */
+    int earlier;                   /* read from a runs file at the start (a resumed run) */
     char outcome[16];              /* decaying, flutter, lco, divergence, neutral, unknown, failed */
     double zeta, omega, lco;       /* identification of the pitch response */
     long steps;
@@ -38,14 +39,15 @@ typedef struct fl_ctx {
     ol_config cfg;
     aeroserv_mesh *mesh;
     aeroserv_deformer *def;
-    aeroserv_flow *flow;           /* of the current Mach number */
-    double flow_mach;
-    double *steady;                /* 4 n: the steady state of the current Mach number */
-    int have_steady;
+    aeroserv_flow *flow;           /* of Mach index flow_k, created afresh on each change */
+    int flow_k;
+    const double *machs;           /* the sweep's Mach numbers (this shard's) */
+    int n_mach;
+    double *cache[MAX_MACHS];      /* 4 n each: the steady state of Mach index k, once computed */
     size_t n;
     double periods;
     char sig[20];                  /* signature of the inputs other than Mach and U */
-    fl_run *done;                  /* runs read from flutter_runs.csv */
+    fl_run *done;                  /* runs read from flutter_runs.csv or finished since */
     size_t n_done, cap_done;
     FILE *runs;                    /* flutter_runs.csv (or the shard's), appended */
     char runs_path[4200];
@@ -54,17 +56,31 @@ typedef struct fl_ctx {
     double u;
     int run_no;
     double t_run;
-    int worker;                    /* an MPI rank > 0: lines and runs are sent to rank 0 */
+    int worker;                    /* an MPI rank > 0: lines, runs and steady states go to rank 0 */
     int rank;
     struct fl_master *master;      /* rank 0 of several: the work queue */
     int merge_only;                /* --merge: every run must be in the files */
 } fl_ctx;
 
-/* Messages between the MPI ranks (flutter_mpi.h): a worker sends FL_TAG_DONE when it is
- * ready (k = -1), could not set up (k = -2) or finished Mach number k; rank 0 answers with
- * FL_TAG_WORK (the next Mach index and its earlier runs) or FL_TAG_STOP. During a search a
- * worker sends each run (FL_TAG_RUN) and each line for standard output (FL_TAG_TEXT). */
-enum { FL_TAG_TEXT = 1, FL_TAG_RUN, FL_TAG_DONE, FL_TAG_WORK, FL_TAG_STOP };
+/* Messages between the MPI ranks (flutter_mpi.h). The work is one run, (Mach index, U):
+ * a worker sends FL_TAG_READY once set up (or FL_TAG_SETUP_FAILED), then rank 0 answers
+ * with FL_TAG_WORK (a run, with the steady state of its Mach number when rank 0 has it and
+ * the worker has not) or FL_TAG_STOP. A worker sends the steady state it computes
+ * (FL_TAG_STEADY, before the run), the finished run (FL_TAG_RUN) and each line for
+ * standard output (FL_TAG_TEXT). */
+enum { FL_TAG_TEXT = 1, FL_TAG_READY, FL_TAG_SETUP_FAILED, FL_TAG_WORK, FL_TAG_STOP, FL_TAG_STEADY, FL_TAG_RUN };
+
+typedef struct fl_work_msg {
+    int k;                         /* Mach index */
+    int has_state;                 /* 4 n doubles follow: the steady state at that Mach number */
+    uint64_t finished;             /* Mach indices finished: their steady states can go */
+    double u;
+} fl_work_msg;
+
+typedef struct fl_run_msg {
+    int k;
+    fl_run r;
+} fl_run_msg;
 
 /* A line for standard output: printed, or on an MPI worker sent to rank 0, which prints. */
 static void fl_say(fl_ctx *x, const char *fmt, ...)
@@ -214,6 +230,7 @@ static int read_runs(fl_ctx *x, const char *path, int *need_header, int *need_ne
             r.lco = strtod(field[7], NULL);
             r.steps = strtol(field[8], NULL, 10);
             snprintf(r.msg, sizeof r.msg, "%s", field[9]);
+            r.earlier = 1;
             if (r.unstable < -1 || r.unstable > 1) continue;
             if (add_done(x, &r) != 0) {
                 fclose(f);
@@ -318,62 +335,107 @@ static int grew_before_breakdown(const ol_run *r)
     return 0;
 }
 
-/* The flow of Mach number M at rest (steady, or the freestream), created on first use. */
-static int prepare_mach(fl_ctx *x, double mach, char *msg, size_t msg_size)
+static void master_have_steady(fl_ctx *x, int k);
+static void master_tick(void *user);
+
+/* The flow of Mach index k, and its state at rest: the steady state (*state, 4 n values,
+ * computed on first use on a fresh flow and kept in x->cache[k]), or NULL for the
+ * freestream. A worker sends the steady state it computes to rank 0 at once. */
+static int prepare_mach(fl_ctx *x, int k, const double **state, char *msg, size_t msg_size)
 {
-    if (x->flow && x->flow_mach == mach) return 0;
+    const double mach = x->machs[k];
+    *state = NULL;
+    if (x->flow && x->flow_k == k && (!x->cfg.start_steady || x->cache[k])) {
+        *state = x->cache[k];
+        return 0;
+    }
     aeroserv_flow_destroy(x->flow);
-    x->flow = NULL;
-    x->have_steady = 0;
     x->flow = ol_create_flow(x->c, x->mesh, &x->cfg, mach);
+    x->flow_k = -1;
     if (!x->flow) {
         snprintf(msg, msg_size, "flow at M = %g refused (see above)", mach);
         return -1;
     }
-    x->flow_mach = mach;
-    if (x->cfg.start_steady) {
-        char prefix[64];
-        snprintf(prefix, sizeof prefix, "M %g steady start: ", mach);
-        aeroserv_flow_steady_report rep;
-        double wall = 0;
-        int st = app_run_steady(x->c, x->flow, x->o->quiet || x->worker, prefix, &rep, &wall, NULL);
-        if (st != AEROSERV_OK && st != AEROSERV_ERR_NOT_CONVERGED) {
-            snprintf(msg, msg_size, "steady start at M = %g: %s", mach, aeroserv_flow_last_error(x->flow));
-            aeroserv_flow_destroy(x->flow);
-            x->flow = NULL;
-            return -1;
+    x->flow_k = k;
+    if (!x->cfg.start_steady) return 0;
+    if (x->cache[k]) {
+        *state = x->cache[k];
+        return 0;
+    }
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "M %g steady start: ", mach);
+    aeroserv_flow_steady_report rep;
+    double wall = 0;
+    int st = app_run_steady_tick(x->c, x->flow, x->o->quiet || x->worker, prefix, &rep, &wall, NULL,
+                                 x->master ? master_tick : NULL, x);
+    if (st != AEROSERV_OK && st != AEROSERV_ERR_NOT_CONVERGED) {
+        snprintf(msg, msg_size, "steady start at M = %g: %s", mach, aeroserv_flow_last_error(x->flow));
+        aeroserv_flow_destroy(x->flow);
+        x->flow = NULL;
+        x->flow_k = -1;
+        return -1;
+    }
+    if (st == AEROSERV_ERR_NOT_CONVERGED && !x->o->quiet)
+        fl_say(x, "  M %-6g steady start not converged (%.2f orders in %d iterations): going on\n", mach, rep.orders,
+               rep.iterations);
+    /* a worker sends k (in the first double's room) and the state in one message */
+    unsigned char *buf = malloc(sizeof(double) + 4 * x->n * sizeof(double));
+    if (!buf) {
+        snprintf(msg, msg_size, "out of memory");
+        return -1;
+    }
+    double *w = (double *)(void *)(buf + sizeof(double));
+    aeroserv_status s2 = aeroserv_flow_get_state(x->flow, w, w + x->n, w + 2 * x->n, w + 3 * x->n, x->n);
+    if (s2 != AEROSERV_OK) {
+        snprintf(msg, msg_size, "%s", aeroserv_flow_last_error(x->flow));
+        free(buf);
+        return -1;
+    }
+    if (x->worker) {
+        memset(buf, 0, sizeof(double));
+        memcpy(buf, &k, sizeof k);
+        fmpi_send(0, FL_TAG_STEADY, buf, sizeof(double) + 4 * x->n * sizeof(double));
+    }
+    x->cache[k] = malloc(4 * x->n * sizeof(double));
+    if (!x->cache[k]) {
+        free(buf);
+        snprintf(msg, msg_size, "out of memory");
+        return -1;
+    }
+    memcpy(x->cache[k], w, 4 * x->n * sizeof(double));
+    free(buf);
+    if (x->master) master_have_steady(x, k);
+    *state = x->cache[k];
+    return 0;
+}
+
+/* The run at (M, U) in the done list (read from the runs files or finished since). */
+static int find_done(const fl_ctx *x, double mach, double u, fl_run *out)
+{
+    char ms[32], us[32];
+    snprintf(ms, sizeof ms, "%.17g", mach);
+    snprintf(us, sizeof us, "%.17g", u);
+    for (size_t i = 0; i < x->n_done; i++) {
+        if (strcmp(x->done[i].mach, ms) == 0 && strcmp(x->done[i].u, us) == 0) {
+            if (out) *out = x->done[i];
+            return 1;
         }
-        if (st == AEROSERV_ERR_NOT_CONVERGED && !x->o->quiet)
-            fl_say(x, "  M %-6g steady start not converged (%.2f orders in %d iterations): going on\n", mach,
-                   rep.orders, rep.iterations);
-        aeroserv_status s2 =
-            aeroserv_flow_get_state(x->flow, x->steady, x->steady + x->n, x->steady + 2 * x->n, x->steady + 3 * x->n,
-                                    x->n);
-        if (s2 != AEROSERV_OK) {
-            snprintf(msg, msg_size, "%s", aeroserv_flow_last_error(x->flow));
-            return -1;
-        }
-        x->have_steady = 1;
     }
     return 0;
 }
 
-/* One run at (M, U), or its record from flutter_runs.csv. Returns 0 (r filled) or -1 on an
- * error that stops the whole search (writing flutter_runs.csv). */
-static int run_at(fl_ctx *x, double mach, double u, fl_run *out, int *resumed)
+/* One run at (machs[k], U), or its record from the done list. On rank 0 the run is
+ * appended to flutter_runs.csv and the done list; a worker sends it to rank 0 instead.
+ * Returns 0 (out filled) or -1 on an error that stops the whole sweep (writing
+ * flutter_runs.csv, out of memory). */
+static int run_at(fl_ctx *x, int k, double u, fl_run *out)
 {
+    const double mach = x->machs[k];
+    if (find_done(x, mach, u, out)) return 0;
     fl_run r;
     memset(&r, 0, sizeof r);
     snprintf(r.mach, sizeof r.mach, "%.17g", mach);
     snprintf(r.u, sizeof r.u, "%.17g", u);
-    *resumed = 0;
-    for (size_t k = 0; k < x->n_done; k++) {
-        if (strcmp(x->done[k].mach, r.mach) == 0 && strcmp(x->done[k].u, r.u) == 0) {
-            *out = x->done[k];
-            *resumed = 1;
-            return 0;
-        }
-    }
     if (x->merge_only) {
         /* --merge runs nothing: the shards must have done every run of the search */
         r.unstable = -1;
@@ -389,13 +451,14 @@ static int run_at(fl_ctx *x, double mach, double u, fl_run *out, int *resumed)
     aeroserv_structure *st = NULL;
     ol_run run;
     memset(&run, 0, sizeof run);
-    if (prepare_mach(x, mach, r.msg, sizeof r.msg) != 0) goto failed;
+    const double *rest = NULL;
+    if (prepare_mach(x, k, &rest, r.msg, sizeof r.msg) != 0) goto failed;
     st = ol_create_structure(x->c, &x->cfg, mach, u, r.msg, sizeof r.msg);
     if (!st) goto failed;
     aeroserv_status s;
     if ((s = aeroserv_flow_reset(x->flow)) != AEROSERV_OK ||
-        (x->have_steady && (s = aeroserv_flow_set_state(x->flow, x->steady, x->steady + x->n, x->steady + 2 * x->n,
-                                                        x->steady + 3 * x->n, x->n)) != AEROSERV_OK)) {
+        (rest && (s = aeroserv_flow_set_state(x->flow, rest, rest + x->n, rest + 2 * x->n, rest + 3 * x->n, x->n)) !=
+                     AEROSERV_OK)) {
         snprintf(r.msg, sizeof r.msg, "%s", aeroserv_flow_last_error(x->flow));
         goto failed;
     }
@@ -451,10 +514,13 @@ done:
         fl_say(x, "  M %-6g U %-8.5g %-10s zeta %+9.5f  omega/omega_alpha %7.4f  %-8s %6.1f s%s%s\n", mach, u,
                r.outcome, r.zeta, r.omega, r.unstable < 0 ? "FAILED" : r.unstable ? "unstable" : "stable",
                progress_now() - t0, r.msg[0] ? "  " : "", r.msg);
-    if (x->worker) fmpi_send(0, FL_TAG_RUN, &r, sizeof r); /* rank 0 writes flutter_runs.csv */
-    else if (append_run(x, &r) != 0) return -1;
-    if (add_done(x, &r) != 0) return -1;
     *out = r;
+    if (x->worker) return 0; /* the worker loop sends it: rank 0 writes flutter_runs.csv */
+    if (append_run(x, &r) != 0) return -1;
+    if (add_done(x, &r) != 0) {
+        app_error("out of memory");
+        return -1;
+    }
     return 0;
 }
 
@@ -476,87 +542,157 @@ static int oscillatory(const fl_run *r)
            isfinite(r->zeta) && r->zeta > -0.999 && r->omega > 0;
 }
 
-static int search(fl_ctx *x, fl_case *fc, double u_low, double u_high, double tol)
+/* The search of one Mach number, fed one run at a time, so that one process runs it
+ * straight through and rank 0 of several interleaves the runs of all the Mach numbers
+ * (each search's sequence of runs is the same either way). First u_low (stable, or there
+ * is no flutter in range), then u_high (unstable, or none in range); then, between two
+ * oscillatory responses of opposite damping, the next U is where the damping ratio,
+ * interpolated linearly, is zero: false position, Illinois variant (an end kept twice in a
+ * row has its damping halved, so that both ends close in). When an end is not a damped or
+ * growing oscillation (divergence, limit cycle) the bracket is bisected. The sequence of
+ * runs does not depend on the tolerance, so a finer one continues an earlier search. */
+enum { FS_LOW, FS_HIGH, FS_REFINE, FS_DONE };
+
+typedef struct fl_search {
+    fl_case *fc;
+    double u_low, u_high, tol;
+    int phase;
+    double next_u;                 /* the run the search needs next (phase < FS_DONE) */
+    fl_run rs, ru;                 /* the runs at the stable and unstable ends */
+    double us, uu, fs, fu;         /* the bracket and the (Illinois-scaled) damping at its ends */
+    int last;                      /* +1: the stable end moved last, -1: the unstable end */
+    int it, falsi;
+} fl_search;
+
+static void search_finish(fl_search *s)
 {
-    fc->u_stable = fc->u_unstable = fc->u_flutter = fc->omega = NAN;
-    fl_run r, ru;
-    int resumed;
-#define RUN(U)                                                  \
-    do {                                                        \
-        if (run_at(x, fc->mach, (U), &r, &resumed) != 0) return -1; \
-        fc->runs++;                                             \
-        fc->resumed += resumed;                                 \
-        if (!x->o->quiet && resumed)                            \
-            fl_say(x, "  M %-6g U %-8.5g %-10s zeta %+9.5f  omega/omega_alpha %7.4f  %-8s (resumed)\n", fc->mach, (U), \
-                   r.outcome, r.zeta, r.omega, r.unstable < 0 ? "FAILED" : r.unstable ? "unstable" : "stable"); \
-        if (r.unstable < 0) {                                   \
-            fc->status = -1;                                    \
-            snprintf(fc->outcome, sizeof fc->outcome, "failed at U = %g: %s", (U), r.msg); \
-            return 0;                                           \
-        }                                                       \
-    } while (0)
-    RUN(u_low);
-    fl_run rs = r;
-    if (r.unstable) {
-        fc->status = 1;
-        fc->u_unstable = u_low;
-        fc->omega = r.omega;
-        snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (unstable at u_low = %g: %s)", u_low, r.outcome);
-        return 0;
-    }
-    RUN(u_high);
-    if (!r.unstable) {
-        fc->status = 1;
-        fc->u_stable = u_high;
-        snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (stable at u_high = %g)", u_high);
-        return 0;
-    }
-    ru = r;
-    double us = u_low, uu = u_high;
-    /* Between two oscillatory responses of opposite damping the next U is where the
-     * damping ratio, interpolated linearly, is zero: false position, Illinois variant (an
-     * end kept twice in a row has its damping halved, so that both ends close in). When an
-     * end is not a damped or growing oscillation (divergence, limit cycle) the bracket is
-     * bisected. The sequence of runs does not depend on the tolerance, so a finer one
-     * continues an earlier search. */
-    double fs = rs.zeta, fu = ru.zeta;
-    int last = 0; /* +1: the stable end moved last, -1: the unstable end */
-    for (int it = 0; it < MAX_BISECT && (uu - us) / us > tol; it++) {
-        double um = 0.5 * (us + uu), w = uu - us;
-        const int falsi = oscillatory(&rs) && oscillatory(&ru) && fs > 0 && fu < 0;
-        if (falsi) {
-            um = us + w * fs / (fs - fu);
-            if (um < us + 0.05 * w) um = us + 0.05 * w;
-            if (um > uu - 0.05 * w) um = uu - 0.05 * w;
-        }
-        RUN(um);
-        if (r.unstable) {
-            uu = um;
-            ru = r;
-            fu = r.zeta;
-            if (falsi && last < 0) fs *= 0.5;
-            last = -1;
-        } else {
-            us = um;
-            rs = r;
-            fs = r.zeta;
-            if (falsi && last > 0) fu *= 0.5;
-            last = 1;
-        }
-    }
-#undef RUN
+    fl_case *fc = s->fc;
+    s->phase = FS_DONE;
     fc->status = 0;
-    fc->u_stable = us;
-    fc->u_unstable = uu;
-    fc->u_flutter = 0.5 * (us + uu);
-    fc->omega = ru.omega;
+    fc->u_stable = s->us;
+    fc->u_unstable = s->uu;
+    fc->u_flutter = 0.5 * (s->us + s->uu);
+    fc->omega = s->ru.omega;
     /* divergence is static (a real pole); the classifier also says divergence for a short
      * record that ends in a growing swing, whose end-dominant mode is oscillatory: flutter */
-    const int real_pole = ru.zeta <= -0.999 || ru.omega == 0;
+    const int real_pole = s->ru.zeta <= -0.999 || s->ru.omega == 0;
     snprintf(fc->outcome, sizeof fc->outcome, "%s",
-             strcmp(ru.outcome, "divergence") == 0 ? (real_pole ? "divergence" : "flutter (growing; classified divergence)")
-             : strcmp(ru.outcome, "lco") == 0      ? "flutter (limit cycle)"
-                                                   : "flutter");
+             strcmp(s->ru.outcome, "divergence") == 0 ? (real_pole ? "divergence" : "flutter (growing; classified divergence)")
+             : strcmp(s->ru.outcome, "lco") == 0      ? "flutter (limit cycle)"
+                                                      : "flutter");
+}
+
+/* The next U of the refinement, or the end of the search. */
+static void search_next(fl_search *s)
+{
+    if (s->it >= MAX_BISECT || !((s->uu - s->us) / s->us > s->tol)) {
+        search_finish(s);
+        return;
+    }
+    double um = 0.5 * (s->us + s->uu), w = s->uu - s->us;
+    s->falsi = oscillatory(&s->rs) && oscillatory(&s->ru) && s->fs > 0 && s->fu < 0;
+    if (s->falsi) {
+        um = s->us + w * s->fs / (s->fs - s->fu);
+        if (um < s->us + 0.05 * w) um = s->us + 0.05 * w;
+        if (um > s->uu - 0.05 * w) um = s->uu - 0.05 * w;
+    }
+    s->next_u = um;
+}
+
+static void search_begin(fl_search *s, fl_case *fc, double u_low, double u_high, double tol)
+{
+    memset(s, 0, sizeof *s);
+    s->fc = fc;
+    s->u_low = u_low;
+    s->u_high = u_high;
+    s->tol = tol;
+    fc->u_stable = fc->u_unstable = fc->u_flutter = fc->omega = NAN;
+    fc->runs = fc->resumed = 0;
+    s->phase = FS_LOW;
+    s->next_u = u_low;
+}
+
+/* The run at next_u is r: take it and move on. */
+static void search_feed(fl_ctx *x, fl_search *s, const fl_run *r)
+{
+    fl_case *fc = s->fc;
+    const double u = s->next_u;
+    fc->runs++;
+    fc->resumed += r->earlier;
+    if (!x->o->quiet && r->earlier)
+        fl_say(x, "  M %-6g U %-8.5g %-10s zeta %+9.5f  omega/omega_alpha %7.4f  %-8s (resumed)\n", fc->mach, u,
+               r->outcome, r->zeta, r->omega, r->unstable < 0 ? "FAILED" : r->unstable ? "unstable" : "stable");
+    if (r->unstable < 0) {
+        s->phase = FS_DONE;
+        fc->status = -1;
+        snprintf(fc->outcome, sizeof fc->outcome, "failed at U = %g: %s", u, r->msg);
+        return;
+    }
+    switch (s->phase) {
+    case FS_LOW:
+        s->rs = *r;
+        if (r->unstable) {
+            s->phase = FS_DONE;
+            fc->status = 1;
+            fc->u_unstable = u;
+            fc->omega = r->omega;
+            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (unstable at u_low = %g: %s)", u, r->outcome);
+            return;
+        }
+        s->phase = FS_HIGH;
+        s->next_u = s->u_high;
+        return;
+    case FS_HIGH:
+        if (!r->unstable) {
+            s->phase = FS_DONE;
+            fc->status = 1;
+            fc->u_stable = u;
+            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (stable at u_high = %g)", u);
+            return;
+        }
+        s->ru = *r;
+        s->us = s->u_low;
+        s->uu = s->u_high;
+        s->fs = s->rs.zeta;
+        s->fu = s->ru.zeta;
+        s->last = 0;
+        s->it = 0;
+        s->phase = FS_REFINE;
+        search_next(s);
+        return;
+    case FS_REFINE:
+        if (r->unstable) {
+            s->uu = u;
+            s->ru = *r;
+            s->fu = r->zeta;
+            if (s->falsi && s->last < 0) s->fs *= 0.5;
+            s->last = -1;
+        } else {
+            s->us = u;
+            s->rs = *r;
+            s->fs = r->zeta;
+            if (s->falsi && s->last > 0) s->fu *= 0.5;
+            s->last = 1;
+        }
+        s->it++;
+        search_next(s);
+        return;
+    default:
+        return;
+    }
+}
+
+/* The whole search of Mach index k in this process. Returns -1 on an error that stops the
+ * sweep (see run_at). */
+static int search(fl_ctx *x, int k, fl_case *fc, double u_low, double u_high, double tol)
+{
+    fl_search s;
+    search_begin(&s, fc, u_low, u_high, tol);
+    while (s.phase != FS_DONE) {
+        fl_run r;
+        if (run_at(x, k, s.next_u, &r) != 0) return -1;
+        search_feed(x, &s, &r);
+    }
     return 0;
 }
 
@@ -817,25 +953,30 @@ done:
     return rc;
 }
 
-/* ---- MPI sweep: rank 0 hands out Mach indices as ranks become free, and searches too ----- */
+/* ---- MPI sweep: rank 0 hands out single runs as ranks become free, and runs some too ----- */
+
+enum { RS_WAIT, RS_IDLE, RS_BUSY, RS_GONE };
 
 typedef struct fl_master {
     int size;                      /* ranks */
-    int n_mach, next;              /* Mach numbers; the next index to hand out */
+    int n_mach;
     fl_case *fc;
+    fl_search *s;                  /* n_mach searches */
     int finished[MAX_MACHS];
-    int reported;                  /* workers that said ready (or could not set up) */
-    int busy;                      /* workers holding a Mach number */
-    int *idle;                     /* per rank: waits for the final stop (the queue is empty) */
+    int begun[MAX_MACHS];          /* a run of the search was handed out (or resumed) */
+    int open;                      /* searches begun and not finished */
+    int max_open;                  /* searches begun at a time (bounds the steady states kept) */
+    int reported;                  /* workers that said ready or could not set up */
     int failed;                    /* failed Mach numbers */
+    int *rstate;                   /* per rank: RS_WAIT, RS_IDLE, RS_BUSY, RS_GONE */
+    int *task_k;                   /* per rank: the run in flight (RS_BUSY) */
+    double *task_u;
+    uint64_t *holds;               /* per worker: the Mach indices whose steady state it keeps */
+    int computing[MAX_MACHS];      /* 1 + the rank computing that steady state; 0: none */
+    int dirty;                     /* a steady state came: hand out work again */
     const char *dir, *results;
     double mu;
 } fl_master;
-
-typedef struct fl_done_msg {
-    int k;                         /* Mach index; -1 ready, -2 could not set up */
-    fl_case fc;
-} fl_done_msg;
 
 /* A fatal error of rank 0 during a sweep (writing flutter_runs.csv): stop every rank. */
 static void master_fatal(fl_ctx *x)
@@ -846,43 +987,149 @@ static void master_fatal(fl_ctx *x)
     fmpi_abort(1);
 }
 
-/* Give a worker the next Mach index with the earlier runs at that Mach number; when none is
- * left it waits (sleeping, not spinning in MPI_Finalize) for the stop at the end. */
-static void master_hand_out(fl_ctx *x, int rank)
+/* Rank 0 serves the other ranks during its own steady starts. */
+static void master_tick(void *user)
+{
+    master_poll(user, 0);
+}
+
+/* Rank 0 has computed the steady state of Mach index k itself. */
+static void master_have_steady(fl_ctx *x, int k)
 {
     fl_master *m = x->master;
-    if (m->next >= m->n_mach) {
-        m->idle[rank] = 1;
-        return;
+    if (m->computing[k] == 1) m->computing[k] = 0;
+    m->dirty = 1;
+}
+
+static int master_in_flight(const fl_master *m, int k, double u)
+{
+    for (int r = 0; r < m->size; r++)
+        if (m->rstate[r] == RS_BUSY && m->task_k[r] == k && m->task_u[r] == u) return 1;
+    return 0;
+}
+
+/* The next run for rank r: among the runs that no rank is doing, that of the search with
+ * the most runs still to do (the longest chain first: a search not begun yet counts most,
+ * then one still bracketing; a refinement ~log2(bracket / tolerance)); u_high of a search
+ * waiting for its u_low is taken speculatively (needed unless u_low is unstable) after the
+ * needed runs of equal rank. A run whose Mach number's steady state another rank is
+ * computing waits for it (waiting is never longer than computing it again). Returns 1
+ * with (k, u), 0 when there is nothing for r now. */
+static int master_pick(const fl_ctx *x, int r, int *k_out, double *u_out)
+{
+    const fl_master *m = x->master;
+    int first_new = 0; /* searches begin in the order of [flutter] machs */
+    while (first_new < m->n_mach && (m->begun[first_new] || m->finished[first_new])) first_new++;
+    int found = 0, best_spec = 0, best_k = 0;
+    double best_rem = 0, best_u = 0;
+    for (int k = 0; k < m->n_mach; k++) {
+        const fl_search *s = &m->s[k];
+        if (m->finished[k]) continue;
+        const int begun = m->begun[k];
+        if (!begun && (m->open >= m->max_open || k != first_new)) continue;
+        if (x->cfg.start_steady && !x->cache[k] && m->computing[k] && m->computing[k] != r + 1) continue;
+        for (int spec = 0; spec <= 1; spec++) {
+            double u;
+            if (!spec) {
+                u = s->next_u;
+            } else if (begun && s->phase == FS_LOW) {
+                u = s->u_high;
+            } else {
+                break;
+            }
+            if (master_in_flight(m, k, u) || (spec && find_done(x, m->fc[k].mach, u, NULL))) continue;
+            double rem;
+            if (!begun)
+                rem = 1e9;
+            else if (s->phase == FS_LOW || s->phase == FS_HIGH)
+                rem = 1e8;
+            else
+                rem = log2(fmax((s->uu - s->us) / s->us / s->tol, 1.0));
+            const int better = !found || rem > best_rem || (rem == best_rem && spec < best_spec);
+            if (better) {
+                found = 1;
+                best_rem = rem;
+                best_spec = spec;
+                best_k = k;
+                best_u = u;
+            }
+        }
     }
-    int k = m->next++;
-    char key[32];
-    snprintf(key, sizeof key, "%.17g", m->fc[k].mach);
-    size_t cnt = 0;
-    for (size_t i = 0; i < x->n_done; i++) cnt += strcmp(x->done[i].mach, key) == 0;
-    size_t len = sizeof k + cnt * sizeof(fl_run);
+    if (!found) return 0;
+    *k_out = best_k;
+    *u_out = best_u;
+    return 1;
+}
+
+static void master_begin(fl_master *m, int k)
+{
+    if (m->begun[k]) return;
+    m->begun[k] = 1;
+    m->open++;
+}
+
+/* Rank r takes the run (k, u): book it (begin the search if it was not). */
+static void master_book(fl_ctx *x, int r, int k, double u)
+{
+    fl_master *m = x->master;
+    master_begin(m, k);
+    m->rstate[r] = RS_BUSY;
+    m->task_k[r] = k;
+    m->task_u[r] = u;
+    if (x->cfg.start_steady && !x->cache[k] && !m->computing[k]) m->computing[k] = r + 1;
+}
+
+/* Send the run (k, u) to worker r, with the steady state when r does not have it. */
+static void master_send_work(fl_ctx *x, int r, int k, double u)
+{
+    fl_master *m = x->master;
+    const uint64_t bit = (uint64_t)1 << k;
+    fl_work_msg w;
+    memset(&w, 0, sizeof w);
+    w.k = k;
+    w.u = u;
+    for (int j = 0; j < m->n_mach; j++)
+        if (m->finished[j]) w.finished |= (uint64_t)1 << j;
+    m->holds[r] &= ~w.finished;
+    w.has_state = x->cfg.start_steady && x->cache[k] && !(m->holds[r] & bit);
+    size_t len = sizeof w + (w.has_state ? 4 * x->n * sizeof(double) : 0);
     unsigned char *buf = malloc(len);
     if (!buf) {
         app_error("out of memory");
         master_fatal(x);
         return;
     }
-    memcpy(buf, &k, sizeof k);
-    size_t j = 0;
-    for (size_t i = 0; i < x->n_done; i++)
-        if (strcmp(x->done[i].mach, key) == 0)
-            memcpy(buf + sizeof k + (j++) * sizeof(fl_run), &x->done[i], sizeof(fl_run));
-    fmpi_send(rank, FL_TAG_WORK, buf, len);
+    memcpy(buf, &w, sizeof w);
+    if (w.has_state) {
+        memcpy(buf + sizeof w, x->cache[k], 4 * x->n * sizeof(double));
+        m->holds[r] |= bit;
+    }
+    master_book(x, r, k, u);
+    fmpi_send(r, FL_TAG_WORK, buf, len);
     free(buf);
-    m->busy++;
 }
 
-/* Mach index k is finished (here or on a worker): report a failure; rewrite the table of
- * the finished Mach numbers, in the order of [flutter] machs. */
+/* Give every idle worker a run, while there are runs to give. */
+static void master_dispatch(fl_ctx *x)
+{
+    fl_master *m = x->master;
+    m->dirty = 0;
+    for (int r = 1; r < m->size; r++) {
+        int k;
+        double u;
+        if (m->rstate[r] == RS_IDLE && master_pick(x, r, &k, &u)) master_send_work(x, r, k, u);
+    }
+}
+
+/* Mach index k is finished: report a failure; rewrite the table of the finished Mach
+ * numbers, in the order of [flutter] machs; drop its steady state. */
 static void master_finished(fl_ctx *x, int k)
 {
     fl_master *m = x->master;
     m->finished[k] = 1;
+    m->open--;
+    free(x->cache[k]);
+    x->cache[k] = NULL;
     if (m->fc[k].status < 0) {
         m->failed++;
         progress_clear(&x->prog);
@@ -896,6 +1143,25 @@ static void master_finished(fl_ctx *x, int k)
     if (write_results(m->dir, m->results, done, n, m->mu) != 0) master_fatal(x);
 }
 
+/* Feed every begun search the runs it needs that are done; close the finished ones; hand
+ * out the work that this makes. */
+static void master_advance(fl_ctx *x)
+{
+    fl_master *m = x->master;
+    for (int k = 0; k < m->n_mach; k++) {
+        if (m->finished[k]) continue;
+        fl_search *s = &m->s[k];
+        fl_run r;
+        if (!m->begun[k]) {
+            if (!find_done(x, m->fc[k].mach, s->next_u, NULL)) continue;
+            master_begin(m, k); /* resumed */
+        }
+        while (s->phase != FS_DONE && find_done(x, m->fc[k].mach, s->next_u, &r)) search_feed(x, s, &r);
+        if (s->phase == FS_DONE) master_finished(x, k);
+    }
+    master_dispatch(x);
+}
+
 /* Handle the messages of the workers: wait for one when blocking, then take whatever else
  * is pending. Called between the steps of rank 0's own runs. */
 static void master_poll(fl_ctx *x, int blocking)
@@ -906,68 +1172,104 @@ static void master_poll(fl_ctx *x, int blocking)
         void *buf = NULL;
         size_t len = 0;
         int got = fmpi_recv(blocking, &src, &tag, &buf, &len);
-        if (got == 0) return;
+        if (got == 0) break;
         if (got < 0) {
             app_error("out of memory");
             master_fatal(x);
         }
         blocking = 0;
+        if (src <= 0 || src >= m->size) {
+            app_error("MPI rank %d: unexpected message", src);
+            master_fatal(x);
+        }
         if (tag == FL_TAG_TEXT && len > 0) {
             ((char *)buf)[len - 1] = '\0';
             progress_clear(&x->prog);
             fputs(buf, stdout);
-        } else if (tag == FL_TAG_RUN && len == sizeof(fl_run)) {
-            fl_run r;
-            memcpy(&r, buf, sizeof r);
-            if (append_run(x, &r) != 0 || add_done(x, &r) != 0) master_fatal(x);
-        } else if (tag == FL_TAG_DONE && len == sizeof(fl_done_msg)) {
-            fl_done_msg d;
-            memcpy(&d, buf, sizeof d);
-            if (d.k < -2 || d.k >= m->n_mach || (d.k >= 0 && m->finished[d.k])) {
-                app_error("MPI rank %d: unexpected result for Mach index %d", src, d.k);
+        } else if ((tag == FL_TAG_READY || tag == FL_TAG_SETUP_FAILED) && m->rstate[src] == RS_WAIT) {
+            m->reported++;
+            m->rstate[src] = tag == FL_TAG_READY ? RS_IDLE : RS_GONE;
+            m->dirty = 1;
+        } else if (tag == FL_TAG_STEADY && len == sizeof(double) + 4 * x->n * sizeof(double)) {
+            int k = -1;
+            memcpy(&k, buf, sizeof k);
+            if (k < 0 || k >= m->n_mach) {
+                app_error("MPI rank %d: steady state of an unknown Mach index %d", src, k);
                 master_fatal(x);
             }
-            if (d.k < 0) {
-                m->reported++;
-            } else {
-                m->fc[d.k] = d.fc;
-                m->busy--;
-                master_finished(x, d.k);
+            if (!m->finished[k] && !x->cache[k]) {
+                x->cache[k] = malloc(4 * x->n * sizeof(double));
+                if (!x->cache[k]) {
+                    app_error("out of memory");
+                    master_fatal(x);
+                }
+                memcpy(x->cache[k], (unsigned char *)buf + sizeof(double), 4 * x->n * sizeof(double));
             }
-            if (d.k != -2) master_hand_out(x, src);
+            m->holds[src] |= (uint64_t)1 << k;
+            if (m->computing[k] == src + 1) m->computing[k] = 0;
+            m->dirty = 1;
+        } else if (tag == FL_TAG_RUN && len == sizeof(fl_run_msg) && m->rstate[src] == RS_BUSY) {
+            fl_run_msg rm;
+            memcpy(&rm, buf, sizeof rm);
+            if (rm.k != m->task_k[src]) {
+                app_error("MPI rank %d: a run of Mach index %d, not of the one it was given", src, rm.k);
+                master_fatal(x);
+            }
+            rm.r.earlier = 0;
+            if (append_run(x, &rm.r) != 0) master_fatal(x);
+            if (add_done(x, &rm.r) != 0) {
+                app_error("out of memory");
+                master_fatal(x);
+            }
+            m->rstate[src] = RS_IDLE;
+            if (m->computing[rm.k] == src + 1) m->computing[rm.k] = 0; /* its steady start failed */
+            free(buf);
+            master_advance(x);
+            continue;
         } else {
             app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", src, tag, len);
             master_fatal(x);
         }
         free(buf);
     }
+    if (m->dirty) master_dispatch(x);
 }
 
-/* Rank 0 of several: hand the first Mach numbers to the workers once they are set up, then
- * take the next one itself each time its own search ends, serving the workers between its
- * steps; finally wait for the workers' last searches. Returns the failed Mach numbers. */
-static int master_sweep(fl_ctx *x, double u_low, double u_high, double tol)
+/* Rank 0 of several: hand runs to the workers as they become free and take one itself
+ * whenever one is left, serving the workers between its steps; finally wait for the
+ * workers' last runs. Returns the failed Mach numbers. */
+static int master_sweep(fl_ctx *x)
 {
     fl_master *m = x->master;
-    while (m->reported < m->size - 1) master_poll(x, 1);
-    while (m->next < m->n_mach) {
-        int k = m->next++;
-        if (search(x, &m->fc[k], u_low, u_high, tol) != 0) master_fatal(x);
-        master_finished(x, k);
+    master_advance(x); /* searches resumed from flutter_runs.csv */
+    for (;;) {
+        int k;
+        double u;
+        if (master_pick(x, 0, &k, &u)) {
+            master_book(x, 0, k, u);
+            fl_run r;
+            if (run_at(x, k, u, &r) != 0) master_fatal(x);
+            m->rstate[0] = RS_IDLE;
+            if (m->computing[k] == 1) m->computing[k] = 0;
+            master_advance(x);
+            continue;
+        }
+        int busy = 0;
+        for (int r = 1; r < m->size; r++) busy += m->rstate[r] == RS_BUSY;
+        int left = 0;
+        for (int j = 0; j < m->n_mach; j++) left += !m->finished[j];
+        if (left == 0 && busy == 0 && m->reported == m->size - 1) break;
+        master_poll(x, 1);
     }
-    while (m->busy > 0) master_poll(x, 1);
     for (int r = 1; r < m->size; r++)
-        if (m->idle[r]) fmpi_send(r, FL_TAG_STOP, NULL, 0);
+        if (m->rstate[r] == RS_IDLE) fmpi_send(r, FL_TAG_STOP, NULL, 0);
     return m->failed;
 }
 
-/* A worker: say ready, then search each Mach index rank 0 gives until it says stop. */
-static int worker_loop(fl_ctx *x, const double *machs, int n_mach, double u_low, double u_high, double tol)
+/* A worker: say ready, then do each run rank 0 gives until it says stop. */
+static int worker_loop(fl_ctx *x)
 {
-    fl_done_msg d;
-    memset(&d, 0, sizeof d);
-    d.k = -1;
-    fmpi_send(0, FL_TAG_DONE, &d, sizeof d);
+    fmpi_send(0, FL_TAG_READY, NULL, 0);
     for (;;) {
         int src = 0, tag = 0;
         void *buf = NULL;
@@ -980,28 +1282,37 @@ static int worker_loop(fl_ctx *x, const double *machs, int n_mach, double u_low,
             free(buf);
             return 0;
         }
-        int k = -1;
-        if (tag == FL_TAG_WORK && len >= sizeof k && (len - sizeof k) % sizeof(fl_run) == 0) memcpy(&k, buf, sizeof k);
-        if (k < 0 || k >= n_mach) {
+        fl_work_msg w;
+        memset(&w, 0, sizeof w);
+        w.k = -1;
+        if (tag == FL_TAG_WORK && len >= sizeof w) memcpy(&w, buf, sizeof w);
+        const size_t want = sizeof w + (w.has_state ? 4 * x->n * sizeof(double) : 0);
+        if (w.k < 0 || w.k >= x->n_mach || len != want) {
             app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", x->rank, tag, len);
             fmpi_abort(1);
         }
-        memset(&d, 0, sizeof d);
-        d.k = k;
-        d.fc.mach = machs[k];
-        x->n_done = 0;
-        int bad = 0;
-        for (size_t i = 0; i < (len - sizeof k) / sizeof(fl_run); i++) {
-            fl_run r;
-            memcpy(&r, (unsigned char *)buf + sizeof k + i * sizeof(fl_run), sizeof r);
-            if (add_done(x, &r) != 0) bad = 1;
+        for (int j = 0; j < x->n_mach; j++)
+            if (w.finished & ((uint64_t)1 << j)) {
+                free(x->cache[j]);
+                x->cache[j] = NULL;
+            }
+        if (w.has_state && !x->cache[w.k]) {
+            x->cache[w.k] = malloc(4 * x->n * sizeof(double));
+            if (!x->cache[w.k]) {
+                app_error("MPI rank %d: out of memory", x->rank);
+                fmpi_abort(1);
+            }
+            memcpy(x->cache[w.k], (unsigned char *)buf + sizeof w, 4 * x->n * sizeof(double));
         }
         free(buf);
-        if (bad || search(x, &d.fc, u_low, u_high, tol) != 0) {
-            d.fc.status = -1;
-            snprintf(d.fc.outcome, sizeof d.fc.outcome, "failed on MPI rank %d: out of memory", x->rank);
+        fl_run_msg rm;
+        memset(&rm, 0, sizeof rm);
+        rm.k = w.k;
+        if (run_at(x, w.k, w.u, &rm.r) != 0) {
+            app_error("MPI rank %d: out of memory", x->rank);
+            fmpi_abort(1);
         }
-        fmpi_send(0, FL_TAG_DONE, &d, sizeof d);
+        fmpi_send(0, FL_TAG_RUN, &rm, sizeof rm);
     }
 }
 
@@ -1021,12 +1332,15 @@ static int flutter_worker(const app_options *o, int rank)
     x.o = o;
     x.worker = 1;
     x.rank = rank;
+    x.flow_k = -1;
     progress_init(&x.prog, 0);
     double machs[MAX_MACHS];
     int n_mach = 0;
     x.c = app_load_case(o);
     if (!x.c || ol_config_read(x.c, &x.cfg) != 0 || parse_machs(x.c, machs, &n_mach) != 0) goto out;
     shard_machs(o, machs, &n_mach);
+    x.machs = machs;
+    x.n_mach = n_mach;
     x.periods = app_real(x.c, "flutter", "periods");
     x.mesh = app_build_mesh(x.c);
     if (!x.mesh) goto out;
@@ -1035,24 +1349,15 @@ static int flutter_worker(const app_options *o, int rank)
     aeroserv_mesh_counts nc;
     aeroserv_mesh_get_counts(x.mesh, &nc);
     x.n = nc.n_nodes;
-    x.steady = malloc(4 * x.n * sizeof *x.steady);
-    if (!x.steady) {
-        app_error("out of memory");
-        goto out;
-    }
-    rc = worker_loop(&x, machs, n_mach, app_real(x.c, "flutter", "u_low"), app_real(x.c, "flutter", "u_high"),
-                     app_real(x.c, "flutter", "tolerance"));
+    rc = worker_loop(&x);
 out:
     if (rc != 0) {
         /* rank 0 goes on without this rank */
         app_error("MPI rank %d: set-up failed; rank 0 goes on without it", rank);
-        fl_done_msg d;
-        memset(&d, 0, sizeof d);
-        d.k = -2;
-        fmpi_send(0, FL_TAG_DONE, &d, sizeof d);
+        fmpi_send(0, FL_TAG_SETUP_FAILED, NULL, 0);
     }
+    for (int k = 0; k < MAX_MACHS; k++) free(x.cache[k]);
     free(x.done);
-    free(x.steady);
     aeroserv_flow_destroy(x.flow);
     aeroserv_deformer_destroy(x.def);
     aeroserv_mesh_destroy(x.mesh);
@@ -1078,6 +1383,7 @@ int cmd_flutter(const app_options *o)
     fl_ctx x;
     memset(&x, 0, sizeof x);
     x.o = o;
+    x.flow_k = -1;
     progress_init(&x.prog, 0);
     fl_case fc[MAX_MACHS];
     memset(fc, 0, sizeof fc);
@@ -1091,6 +1397,8 @@ int cmd_flutter(const app_options *o)
     if (parse_machs(c, machs, &n_mach) != 0) goto out;
     n_all = n_mach;
     shard_machs(o, machs, &n_mach);
+    x.machs = machs;
+    x.n_mach = n_mach;
     const double u_low = app_real(c, "flutter", "u_low"), u_high = app_real(c, "flutter", "u_high");
     const double tol = app_real(c, "flutter", "tolerance");
     x.periods = app_real(c, "flutter", "periods");
@@ -1147,11 +1455,6 @@ int cmd_flutter(const app_options *o)
     aeroserv_mesh_counts nc;
     aeroserv_mesh_get_counts(x.mesh, &nc);
     x.n = nc.n_nodes;
-    x.steady = malloc(4 * x.n * sizeof *x.steady);
-    if (!x.steady) {
-        app_error("out of memory");
-        goto out;
-    }
     const char *name = app_string(c, "case", "name");
     const double mu = x.cfg.sp.mu;
     if (!o->quiet) {
@@ -1170,27 +1473,47 @@ int cmd_flutter(const app_options *o)
         memset(&m, 0, sizeof m);
         m.size = size;
         m.n_mach = n_mach;
+        m.max_open = size > 2 ? 2 * size : 4;
         m.fc = fc;
         m.dir = dir;
         m.results = results_name;
         m.mu = mu;
-        m.idle = calloc((size_t)size, sizeof *m.idle);
-        if (!m.idle) {
+        m.s = calloc((size_t)n_mach, sizeof *m.s);
+        m.rstate = calloc((size_t)size, sizeof *m.rstate);
+        m.task_k = calloc((size_t)size, sizeof *m.task_k);
+        m.task_u = calloc((size_t)size, sizeof *m.task_u);
+        m.holds = calloc((size_t)size, sizeof *m.holds);
+        if (!m.s || !m.rstate || !m.task_k || !m.task_u || !m.holds) {
             app_error("out of memory");
+            free(m.s);
+            free(m.rstate);
+            free(m.task_k);
+            free(m.task_u);
+            free(m.holds);
             goto out;
         }
-        for (int k = 0; k < n_mach; k++) fc[k].mach = machs[k];
+        m.rstate[0] = RS_IDLE;
+        for (int k = 0; k < n_mach; k++) {
+            fc[k].mach = machs[k];
+            search_begin(&m.s[k], &fc[k], u_low, u_high, tol);
+        }
         int go = 1;
         fmpi_bcast_int(&go);
         released = 1;
         x.master = &m;
-        failed = master_sweep(&x, u_low, u_high, tol);
+        failed = master_sweep(&x);
         x.master = NULL;
-        free(m.idle);
+        free(m.s);
+        free(m.rstate);
+        free(m.task_k);
+        free(m.task_u);
+        free(m.holds);
     } else {
         for (int k = 0; k < n_mach; k++) {
             fc[k].mach = machs[k];
-            if (search(&x, &fc[k], u_low, u_high, tol) != 0) goto out;
+            if (search(&x, k, &fc[k], u_low, u_high, tol) != 0) goto out;
+            free(x.cache[k]);
+            x.cache[k] = NULL;
             if (fc[k].status < 0) {
                 failed++;
                 app_error("M = %g: %s", machs[k], fc[k].outcome);
@@ -1223,7 +1546,7 @@ out:
     progress_clear(&x.prog);
     if (x.runs) fclose(x.runs);
     free(x.done);
-    free(x.steady);
+    for (int k = 0; k < MAX_MACHS; k++) free(x.cache[k]);
     aeroserv_flow_destroy(x.flow);
     aeroserv_deformer_destroy(x.def);
     aeroserv_mesh_destroy(x.mesh);

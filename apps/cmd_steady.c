@@ -25,11 +25,14 @@ typedef struct steady_run {
     double ring_orders[RATE_WINDOW];
     int ring_n;
     int oom;
+    void (*tick)(void *);     /* called with every progress report (app_run_steady_tick) */
+    void *tick_user;
 } steady_run;
 
 static int steady_progress(void *user, int iter, double orders, const aeroserv_flow_loads *L)
 {
     steady_run *r = user;
+    if (r->tick) r->tick(r->tick_user);
     if (r->n_rows == r->cap_rows) {
         size_t cap = r->cap_rows ? 2 * r->cap_rows : 256;
         steady_row *p = realloc(r->rows, cap * sizeof *p);
@@ -80,8 +83,17 @@ static int write_history(const steady_run *r, const char *dir)
 int app_run_steady(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
                    aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir)
 {
+    return app_run_steady_tick(c, flow, quiet, prefix, rep, wall_s, history_dir, NULL, NULL);
+}
+
+int app_run_steady_tick(const aeroserv_case *c, aeroserv_flow *flow, int quiet, const char *prefix,
+                        aeroserv_flow_steady_report *rep, double *wall_s, const char *history_dir,
+                        void (*tick)(void *), void *tick_user)
+{
     steady_run r;
     memset(&r, 0, sizeof r);
+    r.tick = tick;
+    r.tick_user = tick_user;
     progress_init(&r.prog, progress_wanted(c, quiet));
     r.prefix = prefix;
     aeroserv_flow_steady_opts so;

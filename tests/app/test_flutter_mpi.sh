@@ -82,7 +82,7 @@ if [ -z "$mpiexec" ]; then
   exit 0
 fi
 
-# ---- mpirun -np 2: rank 0 hands out Mach numbers and searches too ----
+# ---- mpirun -np 2: rank 0 hands out single runs and runs too ----
 rc=0
 run_np 2 "$exe" flutter "$case7" $small $fast $search --no-png --output "$work/mpi" > "$work/mpi.txt" \
   2> "$work/mpi.err" || rc=$?
@@ -92,7 +92,7 @@ cmp -s "$ref" "$work/mpi/flutter_results.csv" || { diff "$ref" "$work/mpi/flutte
 same_lines "$work/serial/flutter_runs.csv" "$work/mpi/flutter_runs.csv" || fail "MPI runs"
 # every run printed once, by rank 0
 [ "$(grep -c ' s$\| s  ' "$work/mpi.txt")" -eq "$(grep -c ' s$\| s  ' "$work/serial.txt")" ] || fail "MPI run lines"
-# a rerun under MPI: every run resumed (the workers get the earlier runs from rank 0)
+# a rerun under MPI: every run resumed (rank 0 feeds the earlier runs to the searches)
 n1=$(wc -l < "$work/mpi/flutter_runs.csv")
 run_np 2 "$exe" flutter "$case7" $small $fast $search --no-png --output "$work/mpi" > "$work/mpi2.txt" \
   || fail "MPI rerun"
@@ -105,6 +105,25 @@ run_np 3 "$exe" flutter "$case7" $small $fast $search --no-png --quiet --output 
   || { cat "$work/mpi3.err"; fail "MPI 3 ranks"; }
 cmp -s "$ref" "$work/mpi/flutter_results.csv" || fail "MPI continued results"
 same_lines "$work/serial/flutter_runs.csv" "$work/mpi/flutter_runs.csv" || fail "MPI continued runs"
+
+# the serial search and mpirun -np 2 of the same inputs into work/NAME_s and work/NAME_m:
+# identical tables
+serial_vs_mpi() {
+  name=$1; shift
+  "$exe" flutter "$case7" $small $fast "$@" --no-png --quiet --output "$work/${name}_s" || fail "serial, $name"
+  run_np 2 "$exe" flutter "$case7" $small $fast "$@" --no-png --quiet --output "$work/${name}_m" 2> "$work/$name.err" \
+    || { cat "$work/$name.err"; fail "MPI, $name"; }
+  cmp -s "$work/${name}_s/flutter_results.csv" "$work/${name}_m/flutter_results.csv" \
+    || { diff "$work/${name}_s/flutter_results.csv" "$work/${name}_m/flutter_results.csv"; fail "MPI results, $name"; }
+}
+# one Mach number on 2 ranks: its runs are shared (u_low and u_high at once, then the
+# refinement on whichever rank is free, from the steady state rank 0 sends)
+serial_vs_mpi one --set flutter.machs=0.6 --set flutter.u_low=1 --set flutter.u_high=3 --set flutter.tolerance=0.2 \
+  --set flutter.periods=3
+# u_low unstable: a speculative u_high run may be done, but it is not counted (1 run)
+serial_vs_mpi unst --set flutter.machs=0.6 --set flutter.u_low=2 --set flutter.u_high=3 --set flutter.periods=3
+awk -F, 'NR==2 {ok = $7 == 1 && $8 ~ /^no flutter in range .unstable at u_low/} END {exit !ok}' \
+  "$work/unst_m/flutter_results.csv" || { cat "$work/unst_m/flutter_results.csv"; fail "MPI, unstable u_low: table"; }
 
 # a flow breakdown at M = 0.05 (test_flutter_cmd.sh) does not stop M = 0.9 and 0.85
 rc=0
