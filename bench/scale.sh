@@ -17,6 +17,8 @@ trap 'rm -rf "$tmp"' EXIT
 OMP_NUM_THREADS=1 "$build/bench/scale" NACA0012:2048:512 1 "$tmp/m1.su2"
 echo "== the same 1 M-node mesh read back from SU2"
 OMP_NUM_THREADS=1 "$build/bench/scale" "$tmp/m1.su2" 1
-echo "== 256 k nodes, 1 and 2 threads"
-OMP_NUM_THREADS=2 "$build/bench/scale" NACA0012:1024:256 1
-OMP_NUM_THREADS=2 "$build/bench/scale" NACA0012:1024:256 2
+echo "== 256 k nodes, 1 and 2 threads, three times each (the figures vary by some 10 % between processes: take the median)"
+for rep in 1 2 3; do
+  OMP_NUM_THREADS=2 "$build/bench/scale" NACA0012:1024:256 1
+  OMP_NUM_THREADS=2 "$build/bench/scale" NACA0012:1024:256 2
+done

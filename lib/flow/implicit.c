@@ -173,7 +173,7 @@ void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, dou
             AEROSERV__PHASE_FOR(ns, ph, r, i) forward_node(f, i, g1, dfac, omega, extra);
         }
         for (int ph = ns->nphase - 1; ph >= 0; ph--) {
-            AEROSERV__OMP(omp for schedule(dynamic, 1))
+            AEROSERV__OMP(omp for schedule(static))
             for (int r = ns->first[ph]; r < ns->first[ph + 1]; r++)
                 for (size_t ii = ns->hi[r]; ii-- > ns->lo[r];) backward_node(f, ii, g1, dfac, omega, extra);
         }
