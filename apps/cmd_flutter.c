@@ -338,6 +338,23 @@ static int grew_before_breakdown(const ol_run *r)
 static void master_have_steady(fl_ctx *x, int k);
 static void master_tick(void *user);
 
+/* Bytes of one steady state (rho, rho u, rho v, rho E at every node). */
+static size_t state_bytes(const fl_ctx *x)
+{
+    return 4 * x->n * sizeof(double);
+}
+
+/* Keep a copy of the steady state of Mach index k received from another rank (unless one
+ * is kept already). Returns -1 when out of memory. */
+static int keep_state(fl_ctx *x, int k, const void *src)
+{
+    if (x->cache[k]) return 0;
+    x->cache[k] = malloc(state_bytes(x));
+    if (!x->cache[k]) return -1;
+    memcpy(x->cache[k], src, state_bytes(x));
+    return 0;
+}
+
 /* The flow of Mach index k, and its state at rest: the steady state (*state, 4 n values,
  * computed on first use on a fresh flow and kept in x->cache[k]), or NULL for the
  * freestream. A worker sends the steady state it computes to rank 0 at once. */
@@ -378,34 +395,33 @@ static int prepare_mach(fl_ctx *x, int k, const double **state, char *msg, size_
     if (st == AEROSERV_ERR_NOT_CONVERGED && !x->o->quiet)
         fl_say(x, "  M %-6g steady start not converged (%.2f orders in %d iterations): going on\n", mach, rep.orders,
                rep.iterations);
-    /* a worker sends k (in the first double's room) and the state in one message */
-    unsigned char *buf = malloc(sizeof(double) + 4 * x->n * sizeof(double));
-    if (!buf) {
+    const size_t bytes = state_bytes(x);
+    double *w = malloc(bytes);
+    if (!w) {
         snprintf(msg, msg_size, "out of memory");
         return -1;
     }
-    double *w = (double *)(void *)(buf + sizeof(double));
     aeroserv_status s2 = aeroserv_flow_get_state(x->flow, w, w + x->n, w + 2 * x->n, w + 3 * x->n, x->n);
     if (s2 != AEROSERV_OK) {
         snprintf(msg, msg_size, "%s", aeroserv_flow_last_error(x->flow));
-        free(buf);
+        free(w);
         return -1;
     }
+    x->cache[k] = w;
     if (x->worker) {
-        memset(buf, 0, sizeof(double));
+        /* one message: k in the first double's room, then the state */
+        unsigned char *buf = calloc(1, sizeof(double) + bytes);
+        if (!buf) {
+            app_error("MPI rank %d: out of memory", x->rank);
+            fmpi_abort(1);
+        }
         memcpy(buf, &k, sizeof k);
-        fmpi_send(0, FL_TAG_STEADY, buf, sizeof(double) + 4 * x->n * sizeof(double));
-    }
-    x->cache[k] = malloc(4 * x->n * sizeof(double));
-    if (!x->cache[k]) {
+        memcpy(buf + sizeof(double), w, bytes);
+        fmpi_send(0, FL_TAG_STEADY, buf, sizeof(double) + bytes);
         free(buf);
-        snprintf(msg, msg_size, "out of memory");
-        return -1;
     }
-    memcpy(x->cache[k], w, 4 * x->n * sizeof(double));
-    free(buf);
     if (x->master) master_have_steady(x, k);
-    *state = x->cache[k];
+    *state = w;
     return 0;
 }
 
@@ -957,6 +973,13 @@ done:
 
 enum { RS_WAIT, RS_IDLE, RS_BUSY, RS_GONE };
 
+typedef struct fl_rank {
+    int state;                     /* RS_WAIT, RS_IDLE, RS_BUSY, RS_GONE */
+    int k;                         /* the run in flight (RS_BUSY): Mach index and U */
+    double u;
+    uint64_t holds;                /* a worker's: the Mach indices whose steady state it keeps */
+} fl_rank;
+
 typedef struct fl_master {
     int size;                      /* ranks */
     int n_mach;
@@ -968,10 +991,7 @@ typedef struct fl_master {
     int max_open;                  /* searches begun at a time (bounds the steady states kept) */
     int reported;                  /* workers that said ready or could not set up */
     int failed;                    /* failed Mach numbers */
-    int *rstate;                   /* per rank: RS_WAIT, RS_IDLE, RS_BUSY, RS_GONE */
-    int *task_k;                   /* per rank: the run in flight (RS_BUSY) */
-    double *task_u;
-    uint64_t *holds;               /* per worker: the Mach indices whose steady state it keeps */
+    fl_rank *rk;                   /* per rank */
     int computing[MAX_MACHS];      /* 1 + the rank computing that steady state; 0: none */
     int dirty;                     /* a steady state came: hand out work again */
     const char *dir, *results;
@@ -1004,7 +1024,7 @@ static void master_have_steady(fl_ctx *x, int k)
 static int master_in_flight(const fl_master *m, int k, double u)
 {
     for (int r = 0; r < m->size; r++)
-        if (m->rstate[r] == RS_BUSY && m->task_k[r] == k && m->task_u[r] == u) return 1;
+        if (m->rk[r].state == RS_BUSY && m->rk[r].k == k && m->rk[r].u == u) return 1;
     return 0;
 }
 
@@ -1073,9 +1093,9 @@ static void master_book(fl_ctx *x, int r, int k, double u)
 {
     fl_master *m = x->master;
     master_begin(m, k);
-    m->rstate[r] = RS_BUSY;
-    m->task_k[r] = k;
-    m->task_u[r] = u;
+    m->rk[r].state = RS_BUSY;
+    m->rk[r].k = k;
+    m->rk[r].u = u;
     if (x->cfg.start_steady && !x->cache[k] && !m->computing[k]) m->computing[k] = r + 1;
 }
 
@@ -1090,9 +1110,9 @@ static void master_send_work(fl_ctx *x, int r, int k, double u)
     w.u = u;
     for (int j = 0; j < m->n_mach; j++)
         if (m->finished[j]) w.finished |= (uint64_t)1 << j;
-    m->holds[r] &= ~w.finished;
-    w.has_state = x->cfg.start_steady && x->cache[k] && !(m->holds[r] & bit);
-    size_t len = sizeof w + (w.has_state ? 4 * x->n * sizeof(double) : 0);
+    m->rk[r].holds &= ~w.finished;
+    w.has_state = x->cfg.start_steady && x->cache[k] && !(m->rk[r].holds & bit);
+    size_t len = sizeof w + (w.has_state ? state_bytes(x) : 0);
     unsigned char *buf = malloc(len);
     if (!buf) {
         app_error("out of memory");
@@ -1101,8 +1121,8 @@ static void master_send_work(fl_ctx *x, int r, int k, double u)
     }
     memcpy(buf, &w, sizeof w);
     if (w.has_state) {
-        memcpy(buf + sizeof w, x->cache[k], 4 * x->n * sizeof(double));
-        m->holds[r] |= bit;
+        memcpy(buf + sizeof w, x->cache[k], state_bytes(x));
+        m->rk[r].holds |= bit;
     }
     master_book(x, r, k, u);
     fmpi_send(r, FL_TAG_WORK, buf, len);
@@ -1117,7 +1137,7 @@ static void master_dispatch(fl_ctx *x)
     for (int r = 1; r < m->size; r++) {
         int k;
         double u;
-        if (m->rstate[r] == RS_IDLE && master_pick(x, r, &k, &u)) master_send_work(x, r, k, u);
+        if (m->rk[r].state == RS_IDLE && master_pick(x, r, &k, &u)) master_send_work(x, r, k, u);
     }
 }
 
@@ -1186,32 +1206,28 @@ static void master_poll(fl_ctx *x, int blocking)
             ((char *)buf)[len - 1] = '\0';
             progress_clear(&x->prog);
             fputs(buf, stdout);
-        } else if ((tag == FL_TAG_READY || tag == FL_TAG_SETUP_FAILED) && m->rstate[src] == RS_WAIT) {
+        } else if ((tag == FL_TAG_READY || tag == FL_TAG_SETUP_FAILED) && m->rk[src].state == RS_WAIT) {
             m->reported++;
-            m->rstate[src] = tag == FL_TAG_READY ? RS_IDLE : RS_GONE;
+            m->rk[src].state = tag == FL_TAG_READY ? RS_IDLE : RS_GONE;
             m->dirty = 1;
-        } else if (tag == FL_TAG_STEADY && len == sizeof(double) + 4 * x->n * sizeof(double)) {
+        } else if (tag == FL_TAG_STEADY && len == sizeof(double) + state_bytes(x)) {
             int k = -1;
             memcpy(&k, buf, sizeof k);
             if (k < 0 || k >= m->n_mach) {
                 app_error("MPI rank %d: steady state of an unknown Mach index %d", src, k);
                 master_fatal(x);
             }
-            if (!m->finished[k] && !x->cache[k]) {
-                x->cache[k] = malloc(4 * x->n * sizeof(double));
-                if (!x->cache[k]) {
-                    app_error("out of memory");
-                    master_fatal(x);
-                }
-                memcpy(x->cache[k], (unsigned char *)buf + sizeof(double), 4 * x->n * sizeof(double));
+            if (!m->finished[k] && keep_state(x, k, (unsigned char *)buf + sizeof(double)) != 0) {
+                app_error("out of memory");
+                master_fatal(x);
             }
-            m->holds[src] |= (uint64_t)1 << k;
+            m->rk[src].holds |= (uint64_t)1 << k;
             if (m->computing[k] == src + 1) m->computing[k] = 0;
             m->dirty = 1;
-        } else if (tag == FL_TAG_RUN && len == sizeof(fl_run_msg) && m->rstate[src] == RS_BUSY) {
+        } else if (tag == FL_TAG_RUN && len == sizeof(fl_run_msg) && m->rk[src].state == RS_BUSY) {
             fl_run_msg rm;
             memcpy(&rm, buf, sizeof rm);
-            if (rm.k != m->task_k[src]) {
+            if (rm.k != m->rk[src].k) {
                 app_error("MPI rank %d: a run of Mach index %d, not of the one it was given", src, rm.k);
                 master_fatal(x);
             }
@@ -1221,7 +1237,7 @@ static void master_poll(fl_ctx *x, int blocking)
                 app_error("out of memory");
                 master_fatal(x);
             }
-            m->rstate[src] = RS_IDLE;
+            m->rk[src].state = RS_IDLE;
             if (m->computing[rm.k] == src + 1) m->computing[rm.k] = 0; /* its steady start failed */
             free(buf);
             master_advance(x);
@@ -1249,20 +1265,20 @@ static int master_sweep(fl_ctx *x)
             master_book(x, 0, k, u);
             fl_run r;
             if (run_at(x, k, u, &r) != 0) master_fatal(x);
-            m->rstate[0] = RS_IDLE;
+            m->rk[0].state = RS_IDLE;
             if (m->computing[k] == 1) m->computing[k] = 0;
             master_advance(x);
             continue;
         }
         int busy = 0;
-        for (int r = 1; r < m->size; r++) busy += m->rstate[r] == RS_BUSY;
+        for (int r = 1; r < m->size; r++) busy += m->rk[r].state == RS_BUSY;
         int left = 0;
         for (int j = 0; j < m->n_mach; j++) left += !m->finished[j];
         if (left == 0 && busy == 0 && m->reported == m->size - 1) break;
         master_poll(x, 1);
     }
     for (int r = 1; r < m->size; r++)
-        if (m->rstate[r] == RS_IDLE) fmpi_send(r, FL_TAG_STOP, NULL, 0);
+        if (m->rk[r].state == RS_IDLE) fmpi_send(r, FL_TAG_STOP, NULL, 0);
     return m->failed;
 }
 
@@ -1286,7 +1302,7 @@ static int worker_loop(fl_ctx *x)
         memset(&w, 0, sizeof w);
         w.k = -1;
         if (tag == FL_TAG_WORK && len >= sizeof w) memcpy(&w, buf, sizeof w);
-        const size_t want = sizeof w + (w.has_state ? 4 * x->n * sizeof(double) : 0);
+        const size_t want = sizeof w + (w.has_state ? state_bytes(x) : 0);
         if (w.k < 0 || w.k >= x->n_mach || len != want) {
             app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", x->rank, tag, len);
             fmpi_abort(1);
@@ -1296,13 +1312,9 @@ static int worker_loop(fl_ctx *x)
                 free(x->cache[j]);
                 x->cache[j] = NULL;
             }
-        if (w.has_state && !x->cache[w.k]) {
-            x->cache[w.k] = malloc(4 * x->n * sizeof(double));
-            if (!x->cache[w.k]) {
-                app_error("MPI rank %d: out of memory", x->rank);
-                fmpi_abort(1);
-            }
-            memcpy(x->cache[w.k], (unsigned char *)buf + sizeof w, 4 * x->n * sizeof(double));
+        if (w.has_state && keep_state(x, w.k, (unsigned char *)buf + sizeof w) != 0) {
+            app_error("MPI rank %d: out of memory", x->rank);
+            fmpi_abort(1);
         }
         free(buf);
         fl_run_msg rm;
@@ -1479,20 +1491,14 @@ int cmd_flutter(const app_options *o)
         m.results = results_name;
         m.mu = mu;
         m.s = calloc((size_t)n_mach, sizeof *m.s);
-        m.rstate = calloc((size_t)size, sizeof *m.rstate);
-        m.task_k = calloc((size_t)size, sizeof *m.task_k);
-        m.task_u = calloc((size_t)size, sizeof *m.task_u);
-        m.holds = calloc((size_t)size, sizeof *m.holds);
-        if (!m.s || !m.rstate || !m.task_k || !m.task_u || !m.holds) {
+        m.rk = calloc((size_t)size, sizeof *m.rk); /* every rank RS_WAIT */
+        if (!m.s || !m.rk) {
             app_error("out of memory");
             free(m.s);
-            free(m.rstate);
-            free(m.task_k);
-            free(m.task_u);
-            free(m.holds);
+            free(m.rk);
             goto out;
         }
-        m.rstate[0] = RS_IDLE;
+        m.rk[0].state = RS_IDLE;
         for (int k = 0; k < n_mach; k++) {
             fc[k].mach = machs[k];
             search_begin(&m.s[k], &fc[k], u_low, u_high, tol);
@@ -1504,10 +1510,7 @@ int cmd_flutter(const app_options *o)
         failed = master_sweep(&x);
         x.master = NULL;
         free(m.s);
-        free(m.rstate);
-        free(m.task_k);
-        free(m.task_u);
-        free(m.holds);
+        free(m.rk);
     } else {
         for (int k = 0; k < n_mach; k++) {
             fc[k].mach = machs[k];

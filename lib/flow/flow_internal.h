@@ -26,7 +26,7 @@ typedef struct aeroserv__sched {
 
 /* Inside a parallel region: the items of phase ph, ranges shared among the threads. */
 #define AEROSERV__PHASE_FOR(S, ph, r_, k)                           \
-    AEROSERV__OMP(omp for schedule(static))                     \
+    AEROSERV__OMP(omp for schedule(static))                         \
     for (int r_ = (S)->first[ph]; r_ < (S)->first[(ph) + 1]; r_++) \
         for (size_t k = (S)->lo[r_]; k < (S)->hi[r_]; k++)
 
