@@ -98,6 +98,7 @@ static const app_key_map control_keys[] = {
     {"t_e = ", "control", "t_e"},
     {"cutoff = ", "control", "cutoff_fraction"},
     {"filter_order = ", "control", "filter_order"},
+    {"filter_rate = ", "control", "filter_rate"},
     {"rate_max = ", "control", "rate_deg"},
     {"tau = ", "control", "tau"},
     {"sensor_x = ", "control", "sensor_x"},
@@ -186,6 +187,9 @@ static void read_control(const aeroserv_case *c, cl_cfg *g)
     aeroserv_adaptive_params_init(p);
     p->sensor_x = app_real(c, "control", "sensor_x");
     p->filter_order = (int)app_int(c, "control", "filter_order");
+    p->filter_model = strcmp(app_string(c, "control", "filter_model"), "analog") == 0 ? AEROSERV_ADAPTIVE_FILTER_ANALOG
+                                                                                      : AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    p->filter_rate = (int)app_int(c, "control", "filter_rate");
     p->n_modes = (int)app_int(c, "control", "modes");
     p->lambda = app_real(c, "control", "lambda");
     p->r_u = app_real(c, "control", "r_u");
@@ -682,9 +686,16 @@ int cmd_closedloop(const app_options *o)
     if (g.dual)
         ADD("  dual time      %.1f inner iterations per step on average (at most %d, %g orders)\n",
             rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders);
-    ADD("  sensor         acceleration at x = %g c, filter order %d, cutoff %.6g (%g of pi/T_e)\n", g.ap.sensor_x,
-        g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
-        app_real(c, "control", "cutoff_fraction"));
+    if (g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
+        ADD("  sensor         acceleration at x = %g c, analog Butterworth filter order %d, cutoff %.6g (%g of "
+            "pi/T_e), stepped exactly with the flow\n",
+            g.ap.sensor_x, g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+            app_real(c, "control", "cutoff_fraction"));
+    else
+        ADD("  sensor         acceleration at x = %g c, digital sine-Butterworth filter order %d at %d samples per "
+            "T_e, cutoff %.6g (%g of pi/T_e)\n",
+            g.ap.sensor_x, g.ap.filter_order, g.ap.filter_rate, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+            app_real(c, "control", "cutoff_fraction"));
     ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
         g.ap.beta_max / DEG, g.ap.rate_max / DEG, g.ap.tau, dmax / DEG);
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "

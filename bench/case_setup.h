@@ -152,6 +152,9 @@ static inline void cs_adaptive_params(const aeroserv_case *c, double te, aeroser
     lp->t_e = te;
     lp->sensor_x = cs_real(c, "control", "sensor_x");
     lp->filter_order = (int)cs_int(c, "control", "filter_order");
+    lp->filter_model = strcmp(cs_string(c, "control", "filter_model"), "analog") == 0 ? AEROSERV_ADAPTIVE_FILTER_ANALOG
+                                                                                     : AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    lp->filter_rate = (int)cs_int(c, "control", "filter_rate");
     lp->cutoff = cs_real(c, "control", "cutoff_fraction") * CS_PI / te;
     lp->n_modes = (int)cs_int(c, "control", "modes");
     lp->lambda = cs_real(c, "control", "lambda");

@@ -1,7 +1,7 @@
 /**
  * @file adaptive.h
  * @brief The sampled-data adaptive flutter-suppression loop around a coupled system
- *        (DESIGN.md §6, docs/closed-loop.md).
+ *        (docs/closed-loop.md).
  *
  * Chain: sensor -> antialiasing filter -> U-D estimator -> LQ controller -> actuator -> flap.
  * The loop borrows an aeroserv_coupled whose structure has two degrees of freedom (plunge
@@ -25,7 +25,12 @@
  *   aeroserv_coupled_set_flap(), and the coupled system takes its step;
  * - the sensor, the vertical acceleration at chord station sensor_x
  *   (aeroserv_coupled_get_acceleration(), scaled by aeroserv_sensor_scale_acceleration()),
- *   goes through the filter at the new instant.
+ *   goes through the antialiasing filter: the digital filter (default) takes the sensor,
+ *   interpolated linearly across the flow step, at each of its own instants j T_e /
+ *   filter_rate inside the step; the analog filter takes one exact step over it. So the
+ *   filter, like the sampler, the estimator, the controller, the actuator (exact
+ *   integration) and the disturbance (at a sampling instant), depends on the flow step
+ *   only through time accuracy.
  *
  * If the engagement fails (the model is not stabilisable), the learning excitation goes on
  * and the engagement is tried again at the next sample (a warning is logged); if a
@@ -36,7 +41,7 @@
  * with its coupled system; aeroserv_adaptive_checkpoint_read() restores both, so that the run
  * continues bit for bit (docs/checkpoint.md).
  *
- * Units (DESIGN.md §2): time is flow time c/a_inf, angles radians, plunge h/b.
+ * Units (docs/theory.md): time is flow time c/a_inf, angles radians, plunge h/b.
  *
  * Thread note: one loop serves one thread at a time, and it drives its borrowed coupled
  * system (and that system's flow, structure and deformer): nothing else may use them
@@ -62,7 +67,7 @@ typedef struct aeroserv_adaptive aeroserv_adaptive;
  *        (docs/checkpoint.md, "Adaptive-loop state").
  * @since 0.1
  */
-#define AEROSERV_ADAPTIVE_CHECKPOINT_VERSION 1
+#define AEROSERV_ADAPTIVE_CHECKPOINT_VERSION 2
 
 /** @brief Largest number of ARMA coefficients a sample record's estimate can hold (4 M for M = 16). @since 0.1 */
 #define AEROSERV_ADAPTIVE_MAX_THETA 64
@@ -75,6 +80,22 @@ typedef enum aeroserv_adaptive_disturbance {
     AEROSERV_ADAPTIVE_DISTURB_H = 3,        ///< plunge jump: delta h/b = size
     AEROSERV_ADAPTIVE_DISTURB_ALPHA = 4     ///< pitch jump: delta alpha = size, rad
 } aeroserv_adaptive_disturbance;
+
+/**
+ * @brief How the antialiasing filter is realised (docs/closed-loop.md §2). Neither depends
+ *        on the flow solver's time step except through time accuracy.
+ * @since 0.2
+ */
+typedef enum aeroserv_adaptive_filter_model {
+    /** The paper's sine-Butterworth as a digital filter at a fixed rate of its own,
+     *  filter_rate samples per T_e (an oversampling converter with a digital filter,
+     *  decimated to T_e); its input at its instants is the sensor interpolated linearly
+     *  between flow steps; its output is held between its instants. */
+    AEROSERV_ADAPTIVE_FILTER_DIGITAL = 0,
+    /** The continuous-time Butterworth (the limit of the digital one at an ever higher
+     *  rate), integrated exactly over each flow step with the sensor linear across it. */
+    AEROSERV_ADAPTIVE_FILTER_ANALOG = 1
+} aeroserv_adaptive_filter_model;
 
 /** @brief Phase of the loop at a sample. @since 0.1 */
 typedef enum aeroserv_adaptive_phase {
@@ -96,8 +117,8 @@ typedef struct aeroserv_adaptive_params {
     double dt;                      ///< the coupled system's time step, flow time, > 0 (required; checked at the first step)
     double t_e;                     ///< sampling time, flow time; 0 (default) = 0.4 pi / omega_alpha; rounded to a multiple of dt
     double sensor_x;                ///< sensor chord station x/c (default 1: the trailing edge)
-    int filter_order;               ///< antialiasing sine-Butterworth order, 1..20 (default 10)
-    double cutoff;                  ///< filter cutoff, rad per flow time; 0 (default) = 0.9 pi / T_e, 0.9 of the Nyquist frequency of T_e (docs/closed-loop.md)
+    int filter_order;               ///< antialiasing Butterworth order, 1..20 (default 10)
+    double cutoff;                  ///< filter cutoff, rad per flow time; 0 (default) = 0.9 pi / T_e, 0.9 of the Nyquist frequency of T_e (docs/closed-loop.md); digital: below pi filter_rate / T_e
     int n_modes;                    ///< ARMA modes M >= 1 (default 2): 2M autoregressive and 2M moving-average coefficients
     double lambda;                  ///< forgetting factor in (0, 1] (default 1)
     double p0;                      ///< initial estimator covariance p0 I, > 0 (default 1e4)
@@ -117,6 +138,8 @@ typedef struct aeroserv_adaptive_params {
     void *log_user;                 ///< its user pointer
     char *error_text;               ///< optional buffer receiving a failed create's message (default NULL)
     size_t error_text_size;         ///< its size in bytes (default 0)
+    aeroserv_adaptive_filter_model filter_model; ///< filter realisation (default AEROSERV_ADAPTIVE_FILTER_DIGITAL) @since 0.2
+    int filter_rate;                ///< digital filter: its samples per T_e, 1..4096 (default 8) @since 0.2
 } aeroserv_adaptive_params;
 
 /** @brief What the loop did at one sampling instant. @since 0.1 */
@@ -237,6 +260,15 @@ AEROSERV_API long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive
  * @since 0.1
  */
 AEROSERV_API double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a);
+
+/**
+ * @brief Interval between the filter's input samples: T_e / filter_rate for the digital
+ *        filter, the flow step dt for the analog one (whose steps are exact).
+ * @param[in] a the loop.
+ * @return the interval in flow time; 0 when @p a is NULL.
+ * @since 0.2
+ */
+AEROSERV_API double aeroserv_adaptive_get_filter_interval(const aeroserv_adaptive *a);
 
 /**
  * @brief Number of sampling instants processed so far (records 0 .. count - 1).

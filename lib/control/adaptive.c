@@ -32,6 +32,7 @@ struct aeroserv_adaptive {
     aeroserv_actuator *act;
     double omega_alpha;
     long nps;                    /* flow steps per sample */
+    long rate;                   /* digital filter: filter samples per T_e (0 for the analog filter) */
     double t_e, cutoff;
     int n_theta, n_state;
     uint64_t rng;
@@ -73,6 +74,8 @@ void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p)
     p->disturbance_size = -0.02;
     p->open_loop = 0;
     p->max_samples = 1000;
+    p->filter_model = AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    p->filter_rate = 8;
 }
 
 void aeroserv_adaptive_destroy(aeroserv_adaptive *a)
@@ -151,6 +154,10 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
     RANGE(isfinite(p.sensor_x), "sensor_x = %g: must be finite", p.sensor_x);
     RANGE(p.filter_order >= 1 && p.filter_order <= AEROSERV_FILTER_MAX_ORDER, "filter_order = %d: out of range [1, %d]",
           p.filter_order, AEROSERV_FILTER_MAX_ORDER);
+    RANGE(p.filter_model == AEROSERV_ADAPTIVE_FILTER_DIGITAL || p.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG,
+          "filter_model = %d: unknown (0 = digital at its own rate, 1 = analog)", (int)p.filter_model);
+    RANGE(p.filter_model != AEROSERV_ADAPTIVE_FILTER_DIGITAL || (p.filter_rate >= 1 && p.filter_rate <= 4096),
+          "filter_rate = %d: out of range [1, 4096] filter samples per T_e", p.filter_rate);
     RANGE(p.learning_samples >= 1, "learning_samples = %d: must be >= 1", p.learning_samples);
     RANGE(p.random_amplitude >= 0 && p.random_amplitude <= p.beta_max,
           "random_amplitude = %g: out of range [0, beta_max = %g]", p.random_amplitude, p.beta_max);
@@ -177,8 +184,16 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
     RANGE(p.max_samples <= MAX_STEP_RECORDS / nps, "max_samples = %ld: more than %ld flow steps to record",
           p.max_samples, MAX_STEP_RECORDS);
     const double cutoff = p.cutoff == 0.0 ? 0.9 * PI / te_used : p.cutoff;
-    RANGE(isfinite(cutoff) && cutoff > 0 && cutoff < PI / p.dt,
-          "cutoff = %g: out of range (0, pi/dt = %g) (0: 0.9 pi / T_e)", cutoff, PI / p.dt);
+    const int digital = p.filter_model == AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    /* the digital filter's own interval T_e / rate; the analog one is stepped with the flow */
+    const double filter_dt = digital ? te_used / (double)p.filter_rate : p.dt;
+    if (digital)
+        RANGE(isfinite(cutoff) && cutoff > 0 && cutoff < PI / filter_dt,
+              "cutoff = %g: out of range (0, pi/T_f = %g), T_f = T_e / filter_rate (0: 0.9 pi / T_e)", cutoff,
+              PI / filter_dt);
+    else
+        RANGE(isfinite(cutoff) && cutoff > 0 && cutoff <= 1e6 / p.dt,
+              "cutoff = %g: out of range (0, 1e6/dt = %g] (0: 0.9 pi / T_e)", cutoff, 1e6 / p.dt);
     if (cutoff >= PI / te_used)
         aeroserv__log(&err, AEROSERV_LOG_WARNING,
                       "adaptive: cutoff = %g is not below the Nyquist frequency pi/T_e = %g of the sampling", cutoff,
@@ -196,6 +211,7 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
     a->cpl = p.coupled;
     a->omega_alpha = wa;
     a->nps = nps;
+    a->rate = digital ? p.filter_rate : 0;
     a->t_e = te_used;
     a->cutoff = cutoff;
     a->n_theta = 4 * p.n_modes;
@@ -218,8 +234,9 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
     sub[0] = '\0';
     aeroserv_filter_params fp;
     aeroserv_filter_params_init(&fp);
+    fp.kind = digital ? AEROSERV_FILTER_SINE_BUTTERWORTH : AEROSERV_FILTER_ANALOG_BUTTERWORTH;
     fp.order = p.filter_order;
-    fp.dt = p.dt;
+    fp.dt = filter_dt;
     fp.omega_c = cutoff;
     fp.error_text = sub;
     fp.error_text_size = sizeof sub;
@@ -295,7 +312,9 @@ static aeroserv_status fail_step(aeroserv_adaptive *a, aeroserv_status st, const
     return st;
 }
 
-/* The sensor at the current instant through the filter. */
+/* The sensor at the current instant through the antialiasing filter, fed the flow step
+ * just done (aeroserv_filter_feed(): the digital filter at its own instants, the sensor
+ * linear across the step; the analog one stepped exactly). */
 static aeroserv_status measure(aeroserv_adaptive *a)
 {
     double acc = 0, y = 0, yf = 0;
@@ -303,7 +322,7 @@ static aeroserv_status measure(aeroserv_adaptive *a)
     if (st != AEROSERV_OK) return fail_step(a, st, "sensor: ", aeroserv_coupled_last_error(a->cpl));
     if (aeroserv_sensor_scale_acceleration(acc, &y) != AEROSERV_OK)
         return fail_step(a, AEROSERV_ERR_NONPHYSICAL, "sensor: ", "acceleration not finite");
-    st = aeroserv_filter_step(a->filt, y, &yf);
+    st = aeroserv_filter_feed(a->filt, y, a->p.dt, &yf);
     if (st != AEROSERV_OK) return fail_step(a, st, "filter: ", aeroserv_filter_last_error(a->filt));
     a->y_raw = y;
     a->y_filt = yf;
@@ -492,6 +511,12 @@ long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive *a) { return
 
 double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a) { return a ? a->cutoff : 0.0; }
 
+double aeroserv_adaptive_get_filter_interval(const aeroserv_adaptive *a)
+{
+    if (!a) return 0.0;
+    return a->rate > 0 ? a->t_e / (double)a->rate : a->p.dt;
+}
+
 long aeroserv_adaptive_get_sample_count(const aeroserv_adaptive *a) { return a ? a->nsample : 0; }
 
 long aeroserv_adaptive_get_step_count(const aeroserv_adaptive *a) { return a ? a->nstep : 0; }
@@ -541,14 +566,14 @@ enum {
 
 /* The configuration a checkpoint must have been written with (max_samples, the record
  * capacity, may differ). */
-enum { ADP_NCFG = 21 };
+enum { ADP_NCFG = 23 };
 static const char CFG_NAME[ADP_NCFG][20] = {
     "omega_alpha", "dt", "t_e", "steps_per_sample", "cutoff", "sensor_x", "filter_order",
     "n_modes", "lambda", "p0", "r_u", "beta_max", "rate_max", "tau",
     "learning_samples", "random_amplitude", "seed", "disturbance_sample", "disturbance", "disturbance_size",
-    "open_loop"};
+    "open_loop", "filter_model", "filter_rate"};
 /* 1: an integer, 2: unsigned, 0: a double */
-static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1};
+static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1};
 static const char PART_NAME[ADP_PARTS][12] = {"filter", "estimator", "controller", "actuator"};
 
 
@@ -584,6 +609,8 @@ static void config_values(const aeroserv_adaptive *a, uint64_t v[ADP_NCFG])
     v[18] = of_int((long long)p->disturbance);
     v[19] = bits_of(p->disturbance_size);
     v[20] = of_int(p->open_loop);
+    v[21] = of_int((long long)p->filter_model);
+    v[22] = of_int(a->rate);
 }
 
 static void part_lengths(const aeroserv_adaptive *a, size_t len[ADP_PARTS])
@@ -778,6 +805,11 @@ static aeroserv_status check_blob(void *user, const unsigned char *b, size_t n, 
         BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state version %u is newer than this library's (%d)", path, version,
             AEROSERV_ADAPTIVE_CHECKPOINT_VERSION);
     if (version < 1) BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state version %u is invalid", path, version);
+    if (version == 1)
+        BAD(AEROSERV_ERR_PARSE,
+            "%s: adaptive-loop state version 1: written by a loop whose filter ran at the flow step (before "
+            "libaeroserv 0.2); it cannot be continued: start the run afresh",
+            path);
     if (get_u32(b + AH_NCFG) != ADP_NCFG)
         BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state holds %u configuration values, %d expected", path,
             (unsigned)get_u32(b + AH_NCFG), ADP_NCFG);

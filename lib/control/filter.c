@@ -1,5 +1,6 @@
 /* Digital Butterworth low-pass filters (sine and tangent forms) as cascaded sections.
  * Derivation of the sine-Butterworth poles: docs/control-filter-actuator.md. */
+#include <cblas.h>
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -21,12 +22,32 @@ typedef struct section {
     double s1, s2;  /* transposed direct form II state */
 } section;
 
+#define NMAX AEROSERV_FILTER_MAX_ORDER
+
+/* The analog kind: x' = A x + B u, y = x[n-1] (the last section's output), stepped exactly
+ * for an input linear over each step: x+ = Phi x + G0 u_prev + G1 (u - u_prev). */
+typedef struct analog {
+    double Phi[NMAX * NMAX], G0[NMAX], G1[NMAX];
+    double x[NMAX], xn[NMAX];  /* state and scratch */
+    double u_prev;
+    int started;               /* 0 until the first sample (instant 0) */
+    int out;                   /* index of the output state */
+} analog;
+
 struct aeroserv_filter {
     aeroserv__err err;
     aeroserv_filter_params p;
     int n_sec;
     section sec[MAX_SECTIONS];
     double pole_re[AEROSERV_FILTER_MAX_ORDER], pole_im[AEROSERV_FILTER_MAX_ORDER];
+    analog an;
+    /* aeroserv_filter_feed() of a digital filter: its own instants on a continuous input */
+    struct {
+        int started;    /* 0 until instant 0 */
+        double x_prev;  /* input at the end of the previous interval */
+        double pos;     /* time since the latest own instant, in units of dt, in [0, 1) */
+        double y_held;  /* output of the latest own instant */
+    } fd;
 };
 
 void aeroserv_filter_params_init(aeroserv_filter_params *p)
@@ -131,6 +152,91 @@ static void design_tangent(aeroserv_filter *f, int n, double theta_c)
     f->n_sec = m;
 }
 
+/* ---- the analog Butterworth, stepped exactly under a piecewise-linear input ----------- */
+
+/* exp(M) of an m x m row-major matrix by scaling and squaring of its Taylor series: M is
+ * scaled by 2^-s to a 1-norm <= 1/2, where 24 terms leave a remainder below 1e-30 of the
+ * sum; then s squarings (Moler and Van Loan's method 3). work: 3 m^2 doubles. */
+static void expm(int m, const double *M, double *E, double *work)
+{
+    const size_t mm = (size_t)m * (size_t)m;
+    double nrm = 0;
+    for (int j = 0; j < m; j++) {
+        double c = 0;
+        for (int i = 0; i < m; i++) c += fabs(M[(size_t)i * (size_t)m + (size_t)j]);
+        if (c > nrm) nrm = c;
+    }
+    int sq = 0;
+    double scale = 1.0;
+    while (nrm * scale > 0.5 && sq < 1000) scale *= 0.5, sq++;
+    double *T = work, *P = work + mm, *Q = work + 2 * mm;
+    for (size_t k = 0; k < mm; k++) T[k] = M[k] * scale;
+    memset(E, 0, mm * sizeof *E);
+    for (int i = 0; i < m; i++) E[(size_t)i * (size_t)m + (size_t)i] = 1.0;
+    memcpy(P, E, mm * sizeof *P);  /* the current term T^k / k! */
+    for (int k = 1; k <= 24; k++) {
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, m, m, m, 1.0 / (double)k, P, m, T, m, 0.0, Q, m);
+        memcpy(P, Q, mm * sizeof *P);
+        for (size_t i = 0; i < mm; i++) E[i] += P[i];
+    }
+    for (int k = 0; k < sq; k++) {
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, m, m, m, 1.0, E, m, E, m, 0.0, Q, m);
+        memcpy(E, Q, mm * sizeof *E);
+    }
+}
+
+/* Analog prototype in cascade form, scaled states: a pair (ψ_k = π(2k+1)/(2n), damping
+ * ζ = sin ψ_k) as z1' = ωc z2, z2' = ωc (v - z1) - 2 ζ ωc z2 (output z1), the first-order
+ * section as z' = ωc (v - z); v is the previous section's output, u for the first. The
+ * section order is the digital one's (least resonant pair first, the real pole last). The
+ * exact step for u linear over [0, h] comes from the exponential of Van Loan's augmented
+ * matrix [[A h, B h, 0], [0, 0, 1], [0, 0, 0]]: x(h) = Phi x(0) + G0 u(0) + G1 (u(h) - u(0)). */
+static void design_analog(aeroserv_filter *f, int n, double wc, double h)
+{
+    double A[NMAX * NMAX] = {0}, B[NMAX] = {0};
+    int i = 0, v = -1, np = 0, m = 0;
+    for (int k = n / 2 - 1; k >= 0; k--) {
+        double psi = PI * (double)(2 * k + 1) / (double)(2 * n);
+        A[i * n + i + 1] = wc;
+        A[(i + 1) * n + i] = -wc;
+        A[(i + 1) * n + i + 1] = -2.0 * sin(psi) * wc;
+        if (v < 0)
+            B[i + 1] = wc;
+        else
+            A[(i + 1) * n + v] = wc;
+        v = i;
+        i += 2;
+        f->pole_re[np] = -wc * sin(psi), f->pole_im[np++] = wc * cos(psi);
+        f->pole_re[np] = -wc * sin(psi), f->pole_im[np++] = -wc * cos(psi);
+        f->sec[m].order = 2, f->sec[m].a1 = sin(psi), m++;  /* the damping, for the response */
+    }
+    if (n % 2) {
+        A[i * n + i] = -wc;
+        if (v < 0)
+            B[i] = wc;
+        else
+            A[i * n + v] = wc;
+        v = i;
+        f->pole_re[np] = -wc, f->pole_im[np++] = 0.0;
+        f->sec[m].order = 1, m++;
+    }
+    f->n_sec = m;
+    f->an.out = v;
+    const int ma = n + 2;
+    double M[(NMAX + 2) * (NMAX + 2)] = {0}, E[(NMAX + 2) * (NMAX + 2)], work[3 * (NMAX + 2) * (NMAX + 2)];
+    for (int r = 0; r < n; r++) {
+        for (int c = 0; c < n; c++) M[r * ma + c] = A[r * n + c] * h;
+        M[r * ma + n] = B[r] * h;
+    }
+    M[n * ma + n + 1] = 1.0;
+    expm(ma, M, E, work);
+    for (int r = 0; r < n; r++) {
+        for (int c = 0; c < n; c++) f->an.Phi[r * n + c] = E[r * ma + c];
+        f->an.G0[r] = E[r * ma + n];
+        f->an.G1[r] = E[r * ma + n + 1];
+    }
+}
+
 #define RANGE(cond, fmt, ...)                                                             \
     do {                                                                                  \
         if (!(cond)) {                                                                    \
@@ -152,13 +258,18 @@ aeroserv_status aeroserv_filter_create(const aeroserv_filter_params *pp, aeroser
     aeroserv__err_init(&e, p.log, p.log_user);
     aeroserv_status st = AEROSERV_OK;
     aeroserv_filter *f = NULL;
-    RANGE(p.kind == AEROSERV_FILTER_SINE_BUTTERWORTH || p.kind == AEROSERV_FILTER_TANGENT_BUTTERWORTH,
-          "kind = %d: unknown (0 = sine-Butterworth, 1 = tangent-Butterworth)", (int)p.kind);
+    RANGE(p.kind == AEROSERV_FILTER_SINE_BUTTERWORTH || p.kind == AEROSERV_FILTER_TANGENT_BUTTERWORTH ||
+              p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH,
+          "kind = %d: unknown (0 = sine-Butterworth, 1 = tangent-Butterworth, 2 = analog Butterworth)", (int)p.kind);
     RANGE(p.order >= 1 && p.order <= AEROSERV_FILTER_MAX_ORDER, "order = %d: out of range [1, %d]", p.order,
           AEROSERV_FILTER_MAX_ORDER);
     RANGE(isfinite(p.dt) && p.dt > 0, "dt = %g: must be > 0", p.dt);
-    RANGE(isfinite(p.omega_c) && p.omega_c > 0 && p.omega_c * p.dt < PI,
-          "omega_c = %g: out of range (0, pi/dt = %g)", p.omega_c, PI / p.dt);
+    if (p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH)
+        RANGE(isfinite(p.omega_c) && p.omega_c > 0 && p.omega_c * p.dt <= 1e6,
+              "omega_c = %g: out of range (0, 1e6/dt = %g]", p.omega_c, 1e6 / p.dt);
+    else
+        RANGE(isfinite(p.omega_c) && p.omega_c > 0 && p.omega_c * p.dt < PI,
+              "omega_c = %g: out of range (0, pi/dt = %g)", p.omega_c, PI / p.dt);
     f = calloc(1, sizeof *f);
     if (!f) {
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "filter: out of memory");
@@ -168,8 +279,10 @@ aeroserv_status aeroserv_filter_create(const aeroserv_filter_params *pp, aeroser
     f->p = p;
     if (p.kind == AEROSERV_FILTER_SINE_BUTTERWORTH)
         design_sine(f, p.order, p.omega_c * p.dt);
-    else
+    else if (p.kind == AEROSERV_FILTER_TANGENT_BUTTERWORTH)
         design_tangent(f, p.order, p.omega_c * p.dt);
+    else
+        design_analog(f, p.order, p.omega_c, p.dt);
     *out = f;
     return AEROSERV_OK;
 fail:
@@ -188,6 +301,20 @@ aeroserv_status aeroserv_filter_step(aeroserv_filter *f, double x, double *y)
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     if (!y) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "filter: step: y is NULL");
     if (!isfinite(x)) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "filter: step: x = %g: not finite", x);
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
+        analog *an = &f->an;
+        const int n = f->p.order;
+        if (an->started) {
+            cblas_dgemv(CblasRowMajor, CblasNoTrans, n, n, 1.0, an->Phi, n, an->x, 1, 0.0, an->xn, 1);
+            cblas_daxpy(n, an->u_prev, an->G0, 1, an->xn, 1);
+            cblas_daxpy(n, x - an->u_prev, an->G1, 1, an->xn, 1);
+            memcpy(an->x, an->xn, (size_t)n * sizeof an->x[0]);
+        }
+        an->started = 1;
+        an->u_prev = x;
+        *y = an->x[an->out];
+        return AEROSERV_OK;
+    }
     double v = x;
     for (int j = 0; j < f->n_sec; j++) {
         section *s = &f->sec[j];
@@ -200,10 +327,59 @@ aeroserv_status aeroserv_filter_step(aeroserv_filter *f, double x, double *y)
     return AEROSERV_OK;
 }
 
+aeroserv_status aeroserv_filter_feed(aeroserv_filter *f, double x, double span, double *y)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (!y) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "filter: feed: y is NULL");
+    if (!isfinite(x)) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "filter: feed: x = %g: not finite", x);
+    const double dt = f->p.dt;
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
+        if (f->an.started && !(fabs(span - dt) <= 1e-9 * dt))
+            return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                                  "filter: feed: span = %.17g: the analog filter steps exactly over dt = %.17g only",
+                                  span, dt);
+        return aeroserv_filter_step(f, x, y);
+    }
+    if (!f->fd.started) { /* instant 0 */
+        aeroserv_status st = aeroserv_filter_step(f, x, &f->fd.y_held);
+        if (st != AEROSERV_OK) return st;
+        f->fd.started = 1;
+        f->fd.x_prev = x;
+        f->fd.pos = 0.0;
+        *y = f->fd.y_held;
+        return AEROSERV_OK;
+    }
+    if (!(span > 0 && isfinite(span)))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "filter: feed: span = %g: must be > 0", span);
+    const double r = span / dt;
+    if (!(r <= 1e7))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                              "filter: feed: span = %g: more than 1e7 filter intervals of dt = %g", span, dt);
+    const double p0 = f->fd.pos, x0 = f->fd.x_prev;
+    double pe = p0 + r;
+    /* an end within 1e-9 of an own instant is that instant: the sampling instants of a
+     * caller whose step divides a whole number of filter intervals meet one exactly */
+    const double near = floor(pe + 0.5);
+    if (near >= 1.0 && fabs(pe - near) <= 1e-9) pe = near;
+    for (double j = 1.0; j <= pe; j += 1.0) {
+        const double s = (j - p0) / (pe - p0);
+        aeroserv_status st = aeroserv_filter_step(f, s >= 1.0 ? x : x0 + s * (x - x0), &f->fd.y_held);
+        if (st != AEROSERV_OK) return st;
+    }
+    f->fd.pos = pe - floor(pe);
+    f->fd.x_prev = x;
+    *y = f->fd.y_held;
+    return AEROSERV_OK;
+}
+
 aeroserv_status aeroserv_filter_reset(aeroserv_filter *f)
 {
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     for (int j = 0; j < f->n_sec; j++) f->sec[j].s1 = f->sec[j].s2 = 0.0;
+    memset(f->an.x, 0, sizeof f->an.x);
+    f->an.u_prev = 0.0;
+    f->an.started = 0;
+    memset(&f->fd, 0, sizeof f->fd);
     aeroserv__err_clear(&f->err);
     return AEROSERV_OK;
 }
@@ -212,6 +388,25 @@ aeroserv_status aeroserv_filter_get_response(const aeroserv_filter *f, double om
                                              double *phase)
 {
     if (!f) return AEROSERV_ERR_INVALID_ARG;
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
+        if (!(omega >= 0) || isinf(omega)) return AEROSERV_ERR_OUT_OF_RANGE;
+        const double wc = f->p.omega_c;
+        double mag = 1.0, ph = 0.0;
+        for (int j = 0; j < f->n_sec; j++) {
+            const section *s = &f->sec[j];
+            if (s->order == 2) { /* wc^2 / (wc^2 - w^2 + 2 i zeta wc w): arg of the denominator in [0, pi] */
+                double dr = wc * wc - omega * omega, di = 2.0 * s->a1 * wc * omega;
+                mag *= wc * wc / hypot(dr, di);
+                ph -= atan2(di, dr);
+            } else {
+                mag *= wc / hypot(wc, omega);
+                ph -= atan2(omega, wc);
+            }
+        }
+        if (magnitude) *magnitude = mag;
+        if (phase) *phase = ph;
+        return AEROSERV_OK;
+    }
     double th = omega * f->p.dt;
     if (!(omega >= 0) || th > PI) {
         /* const handle: the message cannot be recorded; the status says it all */
@@ -239,6 +434,7 @@ aeroserv_status aeroserv_filter_get_response(const aeroserv_filter *f, double om
 aeroserv_status aeroserv_filter_get_sections(const aeroserv_filter *f, double *sos, size_t n_sections)
 {
     if (!f || !sos) return AEROSERV_ERR_INVALID_ARG;
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) return AEROSERV_ERR_UNSUPPORTED;
     if (n_sections != (size_t)f->n_sec) return AEROSERV_ERR_SIZE_MISMATCH;
     for (int j = 0; j < f->n_sec; j++) {
         const section *s = &f->sec[j];
@@ -258,20 +454,43 @@ aeroserv_status aeroserv_filter_get_poles(const aeroserv_filter *f, double *re, 
 
 /* ---- checkpoint state: the two delay values of each section ---------------------------- */
 
-size_t aeroserv__filter_state_len(const aeroserv_filter *f) { return 2 * (size_t)f->n_sec; }
+size_t aeroserv__filter_state_len(const aeroserv_filter *f)
+{
+    /* analog: the state, the previous input and the started flag */
+    /* digital: the sections' delays and the feed state (started, previous input, phase, held output) */
+    return f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH ? (size_t)f->p.order + 2 : 2 * (size_t)f->n_sec + 4;
+}
 
 void aeroserv__filter_state_save(const aeroserv_filter *f, double *v)
 {
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
+        const int n = f->p.order;
+        for (int i = 0; i < n; i++) v[i] = f->an.x[i];
+        v[n] = f->an.u_prev;
+        v[n + 1] = (double)f->an.started;
+        return;
+    }
     for (int j = 0; j < f->n_sec; j++) {
         v[2 * j] = f->sec[j].s1;
         v[2 * j + 1] = f->sec[j].s2;
     }
+    double *w = v + 2 * f->n_sec;
+    w[0] = (double)f->fd.started, w[1] = f->fd.x_prev, w[2] = f->fd.pos, w[3] = f->fd.y_held;
 }
 
 void aeroserv__filter_state_load(aeroserv_filter *f, const double *v)
 {
+    if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
+        const int n = f->p.order;
+        for (int i = 0; i < n; i++) f->an.x[i] = v[i];
+        f->an.u_prev = v[n];
+        f->an.started = v[n + 1] != 0.0;
+        return;
+    }
     for (int j = 0; j < f->n_sec; j++) {
         f->sec[j].s1 = v[2 * j];
         f->sec[j].s2 = v[2 * j + 1];
     }
+    const double *w = v + 2 * f->n_sec;
+    f->fd.started = w[0] != 0.0, f->fd.x_prev = w[1], f->fd.pos = w[2], f->fd.y_held = w[3];
 }

@@ -573,11 +573,16 @@ static void test_checkpoint_refused(void **state)
     expect_refusal(&t, &p, plain, AEROSERV_ERR_PARSE, "no adaptive-loop state in this checkpoint");
     /* a newer state version (the file resealed with a valid checksum) */
     size_t at = find_tag(b, n, "AEROSERV-ADAPT");
-    b[at + 16] = 2;
+    b[at + 16] = 3;
     reseal(b, n);
     spit(bad, b, n);
-    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "adaptive-loop state version 2 is newer than this library's (1)");
+    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "adaptive-loop state version 3 is newer than this library's (2)");
+    /* version 1: the filter ran at the flow step then; such a run cannot be continued */
     b[at + 16] = 1;
+    reseal(b, n);
+    spit(bad, b, n);
+    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 1: written by a loop whose filter ran at the flow step");
+    b[at + 16] = 2;
     /* a malformed state: a record count that does not fit the steps */
     b[at + 40] = 7;
     reseal(b, n);

@@ -325,7 +325,7 @@ static void test_bad_input(void **state)
     p.dt = 0.05;
     p.kind = (aeroserv_filter_kind)7;
     expect_fail(&p, AEROSERV_ERR_OUT_OF_RANGE,
-                "filter: kind = 7: unknown (0 = sine-Butterworth, 1 = tangent-Butterworth)");
+                "filter: kind = 7: unknown (0 = sine-Butterworth, 1 = tangent-Butterworth, 2 = analog Butterworth)");
     /* NULL arguments, short struct_size */
     aeroserv_filter *f = NULL;
     assert_int_equal(aeroserv_filter_create(NULL, &f), AEROSERV_ERR_INVALID_ARG);
@@ -353,6 +353,214 @@ static void test_bad_input(void **state)
     aeroserv_filter_destroy(NULL);
 }
 
+/* ---- the analog kind and aeroserv_filter_feed() ------------------------------------- */
+
+/* |H(i omega)| against 1/sqrt(1 + (omega/omega_c)^2n), phase -n pi/4 at the cutoff, poles on
+ * the circle of radius omega_c in the left half-plane. */
+static void test_analog_response(void **state)
+{
+    (void)state;
+    for (size_t io = 0; io < sizeof orders / sizeof orders[0]; io++) {
+        const int n = orders[io];
+        const double wc = 0.955;
+        aeroserv_filter *f = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, n, 0.37, wc);
+        double worst = 0;
+        for (int j = 0; j <= 60; j++) {
+            double w = wc * 0.1 * (double)j, mag = -1, ph = 0;
+            assert_int_equal(aeroserv_filter_get_response(f, w, &mag, &ph), AEROSERV_OK);
+            double ref = 1.0 / sqrt(1.0 + pow(w / wc, 2.0 * n));
+            if (fabs(mag - ref) > worst) worst = fabs(mag - ref);
+        }
+        assert_true(worst <= 1e-14);
+        double mc = 0, pc = 0;
+        assert_int_equal(aeroserv_filter_get_response(f, wc, &mc, &pc), AEROSERV_OK);
+        assert_true(fabs(mc - sqrt(0.5)) <= 1e-14);
+        assert_true(fabs(pc + n * PI / 4) <= 1e-12);  /* the phase is unwrapped */
+        double re[20], im[20];
+        assert_int_equal(aeroserv_filter_get_poles(f, re, im, (size_t)n), AEROSERV_OK);
+        for (int k = 0; k < n; k++) {
+            assert_true(re[k] < 0);
+            assert_true(fabs(hypot(re[k], im[k]) - wc) <= 1e-14);
+        }
+        double sos[60];
+        assert_int_equal(aeroserv_filter_get_sections(f, sos, (size_t)aeroserv_filter_get_section_count(f)),
+                         AEROSERV_ERR_UNSUPPORTED);
+        print_message("analog n = %2d: worst |H| error %.2g, phase at the cutoff %.6f (-n pi/4 = %.6f)\n", n, worst,
+                      pc, -n * PI / 4);
+        aeroserv_filter_destroy(f);
+    }
+}
+
+/* A unit step is linear (constant) across every step, so the steps are exact at any dt:
+ * order 1, 1 - e^{-wc t}; order 2 (zeta = 1/sqrt 2), 1 - e^{-zeta wc t}(cos wd t + zeta/sqrt(1-zeta^2) sin wd t). */
+static void test_analog_step_exact(void **state)
+{
+    (void)state;
+    const double wc = 0.8, dts[] = {0.01, 0.3, 2.0};
+    for (size_t id = 0; id < 3; id++) {
+        const double dt = dts[id];
+        aeroserv_filter *f1 = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, 1, dt, wc);
+        aeroserv_filter *f2 = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, 2, dt, wc);
+        double worst = 0;
+        for (int k = 0; k <= 400; k++) {
+            double y1 = -1, y2 = -1, t = dt * (double)k;
+            assert_int_equal(aeroserv_filter_step(f1, 1.0, &y1), AEROSERV_OK);
+            assert_int_equal(aeroserv_filter_step(f2, 1.0, &y2), AEROSERV_OK);
+            const double z = sqrt(0.5), wd = wc * sqrt(1 - z * z);
+            double r1 = 1 - exp(-wc * t);
+            double r2 = 1 - exp(-z * wc * t) * (cos(wd * t) + z / sqrt(1 - z * z) * sin(wd * t));
+            worst = fmax(worst, fmax(fabs(y1 - r1), fabs(y2 - r2)));
+        }
+        print_message("analog step response, dt = %g: worst error %.2g (orders 1 and 2)\n", dt, worst);
+        assert_true(worst <= 1e-13);
+        aeroserv_filter_destroy(f1);
+        aeroserv_filter_destroy(f2);
+    }
+}
+
+/* A sine through the analog filter's steps has, after the transient, the amplitude and
+ * phase of get_response (to the O(dt^2) of the input's linear interpolation). */
+static void test_analog_sine(void **state)
+{
+    (void)state;
+    const int n = 10;
+    const double wc = 0.955, dt = 0.005;
+    const double ws[] = {0.36, 0.955, 1.3};
+    for (size_t iw = 0; iw < 3; iw++) {
+        const double w = ws[iw];
+        aeroserv_filter *f = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, n, dt, wc);
+        /* least squares of y = A sin(w t) + B cos(w t) over t in [300, 400] */
+        double ss = 0, cc = 0, sc = 0, ys = 0, yc = 0;
+        for (long k = 0; (double)k * dt <= 400.0; k++) {
+            double t = dt * (double)k, y = 0;
+            assert_int_equal(aeroserv_filter_step(f, sin(w * t), &y), AEROSERV_OK);
+            if (t < 300.0) continue;
+            double sn = sin(w * t), cs = cos(w * t);
+            ss += sn * sn, cc += cs * cs, sc += sn * cs, ys += y * sn, yc += y * cs;
+        }
+        double det = ss * cc - sc * sc, A = (ys * cc - yc * sc) / det, B = (yc * ss - ys * sc) / det;
+        double mag = 0, ph = 0;
+        assert_int_equal(aeroserv_filter_get_response(f, w, &mag, &ph), AEROSERV_OK);
+        double mag_s = hypot(A, B), ph_s = atan2(B, A);
+        double dph = remainder(ph_s - ph, 2 * PI);
+        print_message("analog n = 10, omega = %.3f: |H| %.8f (response %.8f), phase %.6f (%.6f)\n", w, mag_s, mag,
+                      ph_s, remainder(ph, 2 * PI));
+        assert_true(fabs(mag_s - mag) <= 1e-5);
+        assert_true(fabs(dph) <= 1e-5);
+        aeroserv_filter_destroy(f);
+    }
+}
+
+/* The input a filter sees in the closed loop: a continuous signal known at the flow steps. */
+static double signal(double t)
+{
+    return sin(0.36 * t) + 0.5 * sin(1.2 * t + 0.4) + 0.3 * sin(2.5 * t + 1.0) + 0.2 * cos(5.0 * t);
+}
+
+/* Outputs at the sampling instants k T_e (k = 0..K-1) of a filter fed the signal at n steps
+ * per T_e through aeroserv_filter_feed(). */
+static void feed_run(aeroserv_filter *f, double te, long n, int K, double *out)
+{
+    const double h = te / (double)n;
+    double y = 0;
+    assert_int_equal(aeroserv_filter_feed(f, signal(0.0), h, &y), AEROSERV_OK);
+    out[0] = y;
+    for (int k = 1; k < K; k++)
+        for (long i = 1; i <= n; i++) {
+            assert_int_equal(aeroserv_filter_feed(f, signal(te * ((double)(k - 1) + (double)i / (double)n)), h, &y),
+                             AEROSERV_OK);
+            if (i == n) out[k] = y;
+        }
+}
+
+static double max_rel_diff(const double *a, const double *b, int K)
+{
+    double d = 0, m = 0;
+    for (int k = 0; k < K; k++) d = fmax(d, fabs(a[k] - b[k])), m = fmax(m, fabs(b[k]));
+    return d / m;
+}
+
+/* The closed loop's filter does not change with the flow step (issue 11): its output at the
+ * sampling instants for a given continuous input converges as the flow step shrinks, for
+ * 8, 16, 32, 64 (and non-dividing 12, 20, 100) flow steps per T_e, to a fine reference.
+ * Digital (sine-Butterworth at 8 samples per T_e): the reference is the filter stepped with
+ * the exact input at its own instants; analog: 4096 steps per T_e. */
+static void test_feed_converges_with_step(void **state)
+{
+    (void)state;
+    enum { K = 60 };
+    const double te = 2.96, wc = 0.9 * PI / te;
+    const long ns[] = {8, 12, 16, 20, 32, 64, 100};
+    double ref[K], out[K];
+    /* digital */
+    aeroserv_filter *f = make(AEROSERV_FILTER_SINE_BUTTERWORTH, 10, te / 8.0, wc);
+    for (int j = 0; j <= 8 * (K - 1); j++) {
+        double y = 0;
+        assert_int_equal(aeroserv_filter_step(f, signal(te * (double)j / 8.0), &y), AEROSERV_OK);
+        if (j % 8 == 0) ref[j / 8] = y;
+    }
+    double prev = INFINITY;
+    for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
+        aeroserv_filter_reset(f);
+        feed_run(f, te, ns[i], K, out);
+        double e = max_rel_diff(out, ref, K);
+        print_message("digital at 8 per T_e, %3ld flow steps per T_e: max difference %.3g of the peak\n", ns[i], e);
+        if (ns[i] % 8 == 0) {
+            assert_true(e <= 1e-13);  /* its instants fall on flow steps: the same inputs */
+        } else {                      /* interpolated inputs: second order in the flow step */
+            assert_true(e < prev);
+            prev = e;
+        }
+    }
+    assert_true(prev <= 1e-4);  /* at 100 steps per T_e */
+    prev = INFINITY;
+    aeroserv_filter_destroy(f);
+    /* analog */
+    aeroserv_filter *g = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, 10, te / 4096.0, wc);
+    feed_run(g, te, 4096, K, ref);
+    aeroserv_filter_destroy(g);
+    const long na[] = {8, 16, 32, 64};
+    for (size_t i = 0; i < 4; i++) {
+        g = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, 10, te / (double)na[i], wc);
+        feed_run(g, te, na[i], K, out);
+        double e = max_rel_diff(out, ref, K);
+        print_message("analog, %3ld flow steps per T_e: max difference %.3g of the peak\n", na[i], e);
+        if (na[i] >= 16) assert_true(e <= 1e-3);
+        assert_true(e < prev / 3.0);  /* second order: about 4 per halving */
+        prev = e;
+        aeroserv_filter_destroy(g);
+    }
+}
+
+/* feed(): the first call is instant 0; a span that is not the analog filter's dt, a bad
+ * span or input are refused and change nothing. */
+static void test_feed_bad_input(void **state)
+{
+    (void)state;
+    aeroserv_filter *g = make(AEROSERV_FILTER_ANALOG_BUTTERWORTH, 4, 0.1, 1.0);
+    double y = 5;
+    assert_int_equal(aeroserv_filter_feed(g, 1.0, 123.0, &y), AEROSERV_OK);  /* instant 0: span not read */
+    assert_true(y == 0.0);
+    assert_int_equal(aeroserv_filter_feed(g, 1.0, 0.2, &y), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_filter_last_error(g), "span = 0.2"));
+    assert_int_equal(aeroserv_filter_feed(g, 1.0, 0.1, &y), AEROSERV_OK);
+    assert_true(y > 0);
+    aeroserv_filter_destroy(g);
+    aeroserv_filter *f = make(AEROSERV_FILTER_SINE_BUTTERWORTH, 4, 0.1, 1.0);
+    assert_int_equal(aeroserv_filter_feed(f, 1.0, 0.05, &y), AEROSERV_OK);
+    double y1 = y;
+    assert_int_equal(aeroserv_filter_feed(f, 1.0, 0.0, &y), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_int_equal(aeroserv_filter_feed(f, NAN, 0.05, &y), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_filter_feed(f, 1.0, 0.05, NULL), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_filter_feed(NULL, 1.0, 0.05, &y), AEROSERV_ERR_INVALID_ARG);
+    /* half an interval: no own instant yet, the output held */
+    assert_int_equal(aeroserv_filter_feed(f, 1.0, 0.05, &y), AEROSERV_OK);
+    assert_true(y == y1);
+    assert_int_equal(aeroserv_filter_feed(f, 1.0, 0.05, &y), AEROSERV_OK);
+    assert_true(y != y1);
+    aeroserv_filter_destroy(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -363,6 +571,11 @@ int main(void)
         cmocka_unit_test(test_group_delay),
         cmocka_unit_test(test_reset_repeats),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_analog_response),
+        cmocka_unit_test(test_analog_step_exact),
+        cmocka_unit_test(test_analog_sine),
+        cmocka_unit_test(test_feed_converges_with_step),
+        cmocka_unit_test(test_feed_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
