@@ -190,6 +190,8 @@ static void read_control(const aeroserv_case *c, cl_cfg *g)
     p->filter_model = strcmp(app_string(c, "control", "filter_model"), "analog") == 0 ? AEROSERV_ADAPTIVE_FILTER_ANALOG
                                                                                       : AEROSERV_ADAPTIVE_FILTER_DIGITAL;
     p->filter_rate = (int)app_int(c, "control", "filter_rate");
+    p->sensor = strcmp(app_string(c, "control", "sensor"), "displacement") == 0 ? AEROSERV_ADAPTIVE_SENSOR_DISPLACEMENT
+                                                                                 : AEROSERV_ADAPTIVE_SENSOR_ACCELERATION;
     p->n_modes = (int)app_int(c, "control", "modes");
     p->lambda = app_real(c, "control", "lambda");
     p->r_u = app_real(c, "control", "r_u");
@@ -687,14 +689,14 @@ int cmd_closedloop(const app_options *o)
         ADD("  dual time      %.1f inner iterations per step on average (at most %d, %g orders)\n",
             rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders);
     if (g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
-        ADD("  sensor         acceleration at x = %g c, analog Butterworth filter order %d, cutoff %.6g (%g of "
+        ADD("  sensor         %s at x = %g c, analog Butterworth filter order %d, cutoff %.6g (%g of "
             "pi/T_e), stepped exactly with the flow\n",
-            g.ap.sensor_x, g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+            app_string(c, "control", "sensor"), g.ap.sensor_x, g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
             app_real(c, "control", "cutoff_fraction"));
     else
-        ADD("  sensor         acceleration at x = %g c, digital sine-Butterworth filter order %d at %d samples per "
+        ADD("  sensor         %s at x = %g c, digital sine-Butterworth filter order %d at %d samples per "
             "T_e, cutoff %.6g (%g of pi/T_e)\n",
-            g.ap.sensor_x, g.ap.filter_order, g.ap.filter_rate, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+            app_string(c, "control", "sensor"), g.ap.sensor_x, g.ap.filter_order, g.ap.filter_rate, app_real(c, "control", "cutoff_fraction") * PI / g.te,
             app_real(c, "control", "cutoff_fraction"));
     ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
         g.ap.beta_max / DEG, g.ap.rate_max / DEG, g.ap.tau, dmax / DEG);

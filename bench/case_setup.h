@@ -155,6 +155,8 @@ static inline void cs_adaptive_params(const aeroserv_case *c, double te, aeroser
     lp->filter_model = strcmp(cs_string(c, "control", "filter_model"), "analog") == 0 ? AEROSERV_ADAPTIVE_FILTER_ANALOG
                                                                                      : AEROSERV_ADAPTIVE_FILTER_DIGITAL;
     lp->filter_rate = (int)cs_int(c, "control", "filter_rate");
+    lp->sensor = strcmp(cs_string(c, "control", "sensor"), "displacement") == 0 ? AEROSERV_ADAPTIVE_SENSOR_DISPLACEMENT
+                                                                                : AEROSERV_ADAPTIVE_SENSOR_ACCELERATION;
     lp->cutoff = cs_real(c, "control", "cutoff_fraction") * CS_PI / te;
     lp->n_modes = (int)cs_int(c, "control", "modes");
     lp->lambda = cs_real(c, "control", "lambda");

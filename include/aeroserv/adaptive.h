@@ -25,9 +25,10 @@
  *   aeroserv_coupled_set_flap(), and the coupled system takes its step;
  * - the sensor, the vertical acceleration at chord station sensor_x
  *   (aeroserv_coupled_get_acceleration(), scaled by aeroserv_sensor_scale_acceleration()),
- *   goes through the antialiasing filter: the digital filter (default) takes the sensor,
- *   interpolated linearly across the flow step, at each of its own instants j T_e /
- *   filter_rate inside the step; the analog filter takes one exact step over it. So the
+ *   goes through the antialiasing filter: the analog filter (default) takes one exact
+ *   step over the flow step, the sensor linear across it; the digital filter takes the
+ *   sensor, interpolated likewise, at each of its own instants j T_e / filter_rate inside
+ *   the step. So the
  *   filter, like the sampler, the estimator, the controller, the actuator (exact
  *   integration) and the disturbance (at a sampling instant), depends on the flow step
  *   only through time accuracy.
@@ -97,6 +98,15 @@ typedef enum aeroserv_adaptive_filter_model {
     AEROSERV_ADAPTIVE_FILTER_ANALOG = 1
 } aeroserv_adaptive_filter_model;
 
+/** @brief What the sensor measures at chord station sensor_x. @since 0.2 */
+typedef enum aeroserv_adaptive_sensor {
+    /** vertical acceleration, y = 100 acc with acc in a_inf^2/c (the paper's 100 c/a_inf^2;
+     *  aeroserv_coupled_get_acceleration()) */
+    AEROSERV_ADAPTIVE_SENSOR_ACCELERATION = 0,
+    /** vertical displacement, y = 100 z with z in chords (aeroserv_coupled_get_displacement()) */
+    AEROSERV_ADAPTIVE_SENSOR_DISPLACEMENT = 1
+} aeroserv_adaptive_sensor;
+
 /** @brief Phase of the loop at a sample. @since 0.1 */
 typedef enum aeroserv_adaptive_phase {
     AEROSERV_ADAPTIVE_LEARNING = 0,  ///< random excitation (learning period, or engagement not yet possible)
@@ -138,8 +148,9 @@ typedef struct aeroserv_adaptive_params {
     void *log_user;                 ///< its user pointer
     char *error_text;               ///< optional buffer receiving a failed create's message (default NULL)
     size_t error_text_size;         ///< its size in bytes (default 0)
-    aeroserv_adaptive_filter_model filter_model; ///< filter realisation (default AEROSERV_ADAPTIVE_FILTER_DIGITAL) @since 0.2
+    aeroserv_adaptive_filter_model filter_model; ///< filter realisation (default AEROSERV_ADAPTIVE_FILTER_ANALOG) @since 0.2
     int filter_rate;                ///< digital filter: its samples per T_e, 1..4096 (default 8) @since 0.2
+    aeroserv_adaptive_sensor sensor; ///< what is sensed at sensor_x (default AEROSERV_ADAPTIVE_SENSOR_ACCELERATION, the paper's) @since 0.2
 } aeroserv_adaptive_params;
 
 /** @brief What the loop did at one sampling instant. @since 0.1 */
@@ -147,7 +158,7 @@ typedef struct aeroserv_adaptive_sample {
     long k;                   ///< sample index (0 at the first step)
     long step;                ///< flow steps done before this instant
     double t;                 ///< flow time since the loop's first step
-    double y;                 ///< scaled sensor output 100 acc at the instant (unfiltered)
+    double y;                 ///< scaled sensor output (100 acc, or 100 z) at the instant (unfiltered)
     double y_filtered;        ///< the filtered output y_k given to the estimator
     double command;           ///< command u_k, rad (within +-beta_max)
     double beta;              ///< flap angle at the instant, rad
@@ -170,7 +181,7 @@ typedef struct aeroserv_adaptive_step_record {
     double alpha;     ///< pitch, rad
     double beta;      ///< flap angle, rad
     double command;   ///< command the actuator followed over the step, rad
-    double y;         ///< scaled sensor output 100 acc
+    double y;         ///< scaled sensor output (100 acc, or 100 z)
     double y_filtered; ///< filter output
 } aeroserv_adaptive_step_record;
 

@@ -131,6 +131,17 @@ AEROSERV_API aeroserv_status aeroserv_coupled_get_report(const aeroserv_coupled 
 AEROSERV_API aeroserv_status aeroserv_coupled_get_loads(const aeroserv_coupled *c, aeroserv_flow_loads *loads);
 
 /**
+ * @brief Vertical displacement (positive up, in chords) of the point of the chord at
+ *        x/c = @p x_station in the current state (small-angle kinematics):
+ *        -h - (x - x_ea) alpha, h = (h/b)/2 in chords.
+ * @param[in] c handle. @param[in] x_station chord station. @param[out] z displacement.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (a NULL pointer).
+ * @since 0.2
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_displacement(const aeroserv_coupled *c, double x_station,
+                                                               double *z);
+
+/**
  * @brief Vertical acceleration (positive up, in a_inf^2/c) of the point of the chord at
  *        x/c = @p x_station, from the structural accelerations of the current state
  *        (small-angle kinematics): -h'' - (x - x_ea) alpha''.

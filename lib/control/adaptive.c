@@ -74,8 +74,9 @@ void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p)
     p->disturbance_size = -0.02;
     p->open_loop = 0;
     p->max_samples = 1000;
-    p->filter_model = AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    p->filter_model = AEROSERV_ADAPTIVE_FILTER_ANALOG;
     p->filter_rate = 8;
+    p->sensor = AEROSERV_ADAPTIVE_SENSOR_ACCELERATION;
 }
 
 void aeroserv_adaptive_destroy(aeroserv_adaptive *a)
@@ -156,6 +157,8 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
           p.filter_order, AEROSERV_FILTER_MAX_ORDER);
     RANGE(p.filter_model == AEROSERV_ADAPTIVE_FILTER_DIGITAL || p.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG,
           "filter_model = %d: unknown (0 = digital at its own rate, 1 = analog)", (int)p.filter_model);
+    RANGE(p.sensor == AEROSERV_ADAPTIVE_SENSOR_ACCELERATION || p.sensor == AEROSERV_ADAPTIVE_SENSOR_DISPLACEMENT,
+          "sensor = %d: unknown (0 = acceleration, 1 = displacement)", (int)p.sensor);
     RANGE(p.filter_model != AEROSERV_ADAPTIVE_FILTER_DIGITAL || (p.filter_rate >= 1 && p.filter_rate <= 4096),
           "filter_rate = %d: out of range [1, 4096] filter samples per T_e", p.filter_rate);
     RANGE(p.learning_samples >= 1, "learning_samples = %d: must be >= 1", p.learning_samples);
@@ -318,10 +321,13 @@ static aeroserv_status fail_step(aeroserv_adaptive *a, aeroserv_status st, const
 static aeroserv_status measure(aeroserv_adaptive *a)
 {
     double acc = 0, y = 0, yf = 0;
-    aeroserv_status st = aeroserv_coupled_get_acceleration(a->cpl, a->p.sensor_x, &acc);
+    const int disp = a->p.sensor == AEROSERV_ADAPTIVE_SENSOR_DISPLACEMENT;
+    aeroserv_status st = disp ? aeroserv_coupled_get_displacement(a->cpl, a->p.sensor_x, &acc)
+                              : aeroserv_coupled_get_acceleration(a->cpl, a->p.sensor_x, &acc);
     if (st != AEROSERV_OK) return fail_step(a, st, "sensor: ", aeroserv_coupled_last_error(a->cpl));
-    if (aeroserv_sensor_scale_acceleration(acc, &y) != AEROSERV_OK)
-        return fail_step(a, AEROSERV_ERR_NONPHYSICAL, "sensor: ", "acceleration not finite");
+    if (aeroserv_sensor_scale_acceleration(acc, &y) != AEROSERV_OK) /* the same factor 100 for both */
+        return fail_step(a, AEROSERV_ERR_NONPHYSICAL, "sensor: ", disp ? "displacement not finite"
+                                                                        : "acceleration not finite");
     st = aeroserv_filter_feed(a->filt, y, a->p.dt, &yf);
     if (st != AEROSERV_OK) return fail_step(a, st, "filter: ", aeroserv_filter_last_error(a->filt));
     a->y_raw = y;
@@ -566,14 +572,14 @@ enum {
 
 /* The configuration a checkpoint must have been written with (max_samples, the record
  * capacity, may differ). */
-enum { ADP_NCFG = 23 };
+enum { ADP_NCFG = 24 };
 static const char CFG_NAME[ADP_NCFG][20] = {
     "omega_alpha", "dt", "t_e", "steps_per_sample", "cutoff", "sensor_x", "filter_order",
     "n_modes", "lambda", "p0", "r_u", "beta_max", "rate_max", "tau",
     "learning_samples", "random_amplitude", "seed", "disturbance_sample", "disturbance", "disturbance_size",
-    "open_loop", "filter_model", "filter_rate"};
+    "open_loop", "filter_model", "filter_rate", "sensor"};
 /* 1: an integer, 2: unsigned, 0: a double */
-static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1};
+static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1, 1};
 static const char PART_NAME[ADP_PARTS][12] = {"filter", "estimator", "controller", "actuator"};
 
 
@@ -611,6 +617,7 @@ static void config_values(const aeroserv_adaptive *a, uint64_t v[ADP_NCFG])
     v[20] = of_int(p->open_loop);
     v[21] = of_int((long long)p->filter_model);
     v[22] = of_int(a->rate);
+    v[23] = of_int((long long)p->sensor);
 }
 
 static void part_lengths(const aeroserv_adaptive *a, size_t len[ADP_PARTS])

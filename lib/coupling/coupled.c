@@ -295,6 +295,13 @@ aeroserv_status aeroserv_coupled_get_loads(const aeroserv_coupled *c, aeroserv_f
     return aeroserv_flow_get_loads(c->flow, loads);
 }
 
+aeroserv_status aeroserv_coupled_get_displacement(const aeroserv_coupled *c, double x_station, double *z)
+{
+    if (!c || !z) return AEROSERV_ERR_INVALID_ARG;
+    *z = -0.5 * c->xs[0] - (x_station - c->px) * c->xs[1];
+    return AEROSERV_OK;
+}
+
 aeroserv_status aeroserv_coupled_get_acceleration(const aeroserv_coupled *c, double x_station, double *acc)
 {
     if (!c || !acc) return AEROSERV_ERR_INVALID_ARG;

@@ -81,6 +81,8 @@ static void test_defaults(void **state)
     aeroserv_adaptive_params_init(&p);
     assert_int_equal(p.struct_size, sizeof p);
     assert_int_equal(p.filter_order, 10);
+    assert_int_equal(p.filter_model, AEROSERV_ADAPTIVE_FILTER_ANALOG);
+    assert_int_equal(p.filter_rate, 8);
     assert_int_equal(p.n_modes, 2);
     assert_int_equal(p.learning_samples, 24);
     assert_int_equal(p.disturbance_sample, 72);
@@ -130,6 +132,20 @@ static void test_bad_input(void **state)
     p.lambda = 1.5;
     assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_ERR_OUT_OF_RANGE);
     assert_string_equal(err, "adaptive: lambda = 1.5: out of range (0, 1]");
+    base_params(&p, &r, err, sizeof err);
+    p.filter_model = (aeroserv_adaptive_filter_model)5;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_string_equal(err, "adaptive: filter_model = 5: unknown (0 = digital at its own rate, 1 = analog)");
+    base_params(&p, &r, err, sizeof err);
+    p.filter_model = AEROSERV_ADAPTIVE_FILTER_DIGITAL;
+    p.filter_rate = 0;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_string_equal(err, "adaptive: filter_rate = 0: out of range [1, 4096] filter samples per T_e");
+    /* the digital filter's cutoff must lie below the Nyquist frequency of its own rate */
+    p.filter_rate = 1;
+    p.cutoff = 1e3;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(err, "adaptive: cutoff = 1000: out of range (0, pi/T_f = "));
     /* T_e 1.5 flow steps: 33 % away from a multiple */
     base_params(&p, &r, err, sizeof err);
     p.dt = 1.0;

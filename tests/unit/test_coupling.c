@@ -109,6 +109,17 @@ static void test_bad_input(void **state)
     double q[2] = {NAN, 0}, qd[2] = {0, 0};
     assert_int_equal(aeroserv_coupled_set_state(r.c, q, qd), AEROSERV_ERR_OUT_OF_RANGE);
     assert_string_equal(aeroserv_coupled_last_error(r.c), "coupled: state component 0 not finite");
+    /* the sensor kinematics: displacement of a chord station, positive up, in chords
+     * (h/b = 0.1 down is 0.05 c down; 2 deg nose up lowers the trailing edge by (1 - 0.4) c sin) */
+    q[0] = 0.1, q[1] = 2 * PI / 180;
+    assert_int_equal(aeroserv_coupled_set_state(r.c, q, qd), AEROSERV_OK);
+    double z = 0;
+    assert_int_equal(aeroserv_coupled_get_displacement(r.c, 0.4, &z), AEROSERV_OK);
+    assert_true(fabs(z + 0.05) <= 1e-15);
+    assert_int_equal(aeroserv_coupled_get_displacement(r.c, 1.0, &z), AEROSERV_OK);
+    assert_true(fabs(z - (-0.05 - 0.6 * q[1])) <= 1e-15);
+    assert_int_equal(aeroserv_coupled_get_displacement(r.c, 1.0, NULL), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_coupled_get_displacement(NULL, 1.0, &z), AEROSERV_ERR_INVALID_ARG);
     rig_free(&r);
 }
 
