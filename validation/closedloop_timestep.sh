@@ -14,7 +14,8 @@
 # cases also run with scheme = explicit (steps from the CFL number; default none);
 # CL_SETS: extra --set options for every run; CL_TAG: a suffix of the result folders.
 # Results in validation/results/timestep/<case>[_<tag>]_<n>/ (n = steps per sample, or
-# "explicit"): summary.txt and closedloop_samples.csv.
+# "explicit"): summary.txt and closedloop_samples.csv (closedloop_steps.csv with
+# CL_KEEP_STEPS=1).
 set -eu
 cd "$(dirname "$0")"
 report_only=0
@@ -38,6 +39,9 @@ run_one() { # case label extra-sets...
   # shellcheck disable=SC2086
   "$build/aeroserv" closedloop "../cases/$c.ini" --quiet --no-png --output "$d" \
     --set control.compare_open_loop=false $sets "$@" > "$d/run.log" 2>&1 || echo "  failed: see $d/run.log" >&2
+  [ -s "$d/run.log" ] || rm -f "$d/run.log"
+  # the per-step file of an explicit run has a million rows: kept only on request
+  [ "${CL_KEEP_STEPS:-0}" = 1 ] || rm -f "$d/closedloop_steps.csv"
 }
 
 if [ $report_only -eq 0 ]; then
