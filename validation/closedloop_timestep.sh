@@ -50,7 +50,7 @@ if [ $report_only -eq 0 ]; then
     n0=$(nps_of "$c")
     for f in $factors; do run_one "$c" $((n0 * f)) --set control.steps_per_sample=$((n0 * f)); done
     for e in $explicit; do
-      [ "$e" = "$c" ] && run_one "$c" explicit --set control.scheme=explicit --set control.steps_per_sample=0
+      if [ "$e" = "$c" ]; then run_one "$c" explicit --set control.scheme=explicit --set control.steps_per_sample=0; fi
     done
   done
 fi
