@@ -6,7 +6,7 @@ set -eu
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 cd "$(dirname "$0")"
 build=${1:-../build-release}
-shared=${AEROSERV_SHARED_DATA:-../../shared/data}
+shared=${AEROSERV_SHARED_DATA:-../data/meshes}
 cmake -S .. -B "$build" -DCMAKE_BUILD_TYPE=Release -DAEROSERV_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" >/dev/null
 echo "== bench/steady on SU2's NACA 0012 mesh"

@@ -1,7 +1,7 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
-set(AEROSERV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "The project's shared test data (read only)")
+set(AEROSERV_SHARED_DATA "${PROJECT_SOURCE_DIR}/data/meshes" CACHE PATH
+    "External meshes the tests read (data/meshes/README.md: source and licence)")
 set(AEROSERV_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Unit tests: tests/unit/test_<module>.c, one executable each, linked statically so that

@@ -4,7 +4,7 @@
 set -eu
 cd "$(dirname "$0")"
 build=${1:-../build-release}
-shared=${AEROSERV_SHARED_DATA:-../../shared/data}
+shared=${AEROSERV_SHARED_DATA:-../data/meshes}
 if [ ! -x "$build/validation/steady_naca0012" ]; then
   cmake -S .. -B "$build" -DCMAKE_BUILD_TYPE=Release -DAEROSERV_BUILD_TESTS=OFF >/dev/null
   cmake --build "$build" -j "$(nproc)"

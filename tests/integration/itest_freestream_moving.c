@@ -215,7 +215,7 @@ static void test_su2_naca0012(void **state)
     char path[1024], err[512] = "";
     snprintf(path, sizeof path, "%s/mesh_NACA0012_inv.su2", AEROSERV_SHARED_DATA);
     FILE *fp = fopen(path, "r");
-    if (!fp) fail_msg("%s: cannot open (the tests read ../shared/data beside the checkout)", path);
+    if (!fp) fail_msg("%s: cannot open (the tests read data/meshes of the checkout)", path);
     fclose(fp);
     aeroserv_mesh_read_params rp;
     aeroserv_mesh_read_params_init(&rp);

@@ -780,7 +780,7 @@ static void test_shipped_cases_load(void **state)
     assert_string_equal(s, "file");
     char buf[1024];
     assert_int_equal(aeroserv_case_get_path(c, "mesh", "file", buf, sizeof buf), AEROSERV_OK);
-    assert_string_equal(buf, CASES_DIR "/../../shared/data/mesh_NACA0012_inv.su2");
+    assert_string_equal(buf, CASES_DIR "/../data/meshes/mesh_NACA0012_inv.su2");
     assert_int_equal(access(buf, R_OK), 0);
     aeroserv_case_destroy(c);
 }

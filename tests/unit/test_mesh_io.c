@@ -14,7 +14,7 @@
 #include "mesh/mesh_internal.h"
 
 #define NACA0012_SU2 AEROSERV_SHARED_DATA "/mesh_NACA0012_inv.su2"
-#define HYBRID_SU2 AEROSERV_SHARED_DATA "/su2-cases/aeroelastic_NACA64A010/mesh_NACA64A010_hybrid_inv.su2"
+#define HYBRID_SU2 AEROSERV_SHARED_DATA "/mesh_NACA64A010_hybrid_inv.su2"
 #define GMSH_V22 AEROSERV_TEST_DATA "/naca0012_small_v22.msh"
 #define GMSH_V41 AEROSERV_TEST_DATA "/naca0012_small_v41.msh"
 #define GMSH_QUAD_V22 AEROSERV_TEST_DATA "/naca0012_small_quad_v22.msh"
