@@ -688,16 +688,16 @@ int cmd_closedloop(const app_options *o)
     if (g.dual)
         ADD("  dual time      %.1f inner iterations per step on average (at most %d, %g orders)\n",
             rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders);
+    char filt[96];
     if (g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
-        ADD("  sensor         %s at x = %g c, analog Butterworth filter order %d, cutoff %.6g (%g of "
-            "pi/T_e), stepped exactly with the flow\n",
-            app_string(c, "control", "sensor"), g.ap.sensor_x, g.ap.filter_order, app_real(c, "control", "cutoff_fraction") * PI / g.te,
-            app_real(c, "control", "cutoff_fraction"));
+        snprintf(filt, sizeof filt, "analog Butterworth filter order %d", g.ap.filter_order);
     else
-        ADD("  sensor         %s at x = %g c, digital sine-Butterworth filter order %d at %d samples per "
-            "T_e, cutoff %.6g (%g of pi/T_e)\n",
-            app_string(c, "control", "sensor"), g.ap.sensor_x, g.ap.filter_order, g.ap.filter_rate, app_real(c, "control", "cutoff_fraction") * PI / g.te,
-            app_real(c, "control", "cutoff_fraction"));
+        snprintf(filt, sizeof filt, "digital sine-Butterworth filter order %d at %d samples per T_e", g.ap.filter_order,
+                 g.ap.filter_rate);
+    ADD("  sensor         %s at x = %g c, %s, cutoff %.6g (%g of pi/T_e)%s\n", app_string(c, "control", "sensor"),
+        g.ap.sensor_x, filt, app_real(c, "control", "cutoff_fraction") * PI / g.te,
+        app_real(c, "control", "cutoff_fraction"),
+        g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG ? ", stepped exactly with the flow" : "");
     ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
         g.ap.beta_max / DEG, g.ap.rate_max / DEG, g.ap.tau, dmax / DEG);
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "

@@ -29,8 +29,7 @@ typedef struct section {
 typedef struct analog {
     double Phi[NMAX * NMAX], G0[NMAX], G1[NMAX];
     double x[NMAX], xn[NMAX];  /* state and scratch */
-    double u_prev;
-    int started;               /* 0 until the first sample (instant 0) */
+    double zeta[MAX_SECTIONS]; /* damping sin(psi_k) of each pair, for the response */
     int out;                   /* index of the output state */
 } analog;
 
@@ -41,13 +40,13 @@ struct aeroserv_filter {
     section sec[MAX_SECTIONS];
     double pole_re[AEROSERV_FILTER_MAX_ORDER], pole_im[AEROSERV_FILTER_MAX_ORDER];
     analog an;
-    /* aeroserv_filter_feed() of a digital filter: its own instants on a continuous input */
+    /* the input seen so far: set by the analog step and by aeroserv_filter_feed() */
     struct {
         int started;    /* 0 until instant 0 */
-        double x_prev;  /* input at the end of the previous interval */
-        double pos;     /* time since the latest own instant, in units of dt, in [0, 1) */
-        double y_held;  /* output of the latest own instant */
-    } fd;
+        double x_prev;  /* input at the previous sample (the end of the previous interval) */
+        double pos;     /* feed, digital: time since the latest own instant, units of dt, in [0, 1) */
+        double y_held;  /* feed, digital: output of the latest own instant */
+    } in;
 };
 
 void aeroserv_filter_params_init(aeroserv_filter_params *p)
@@ -208,7 +207,8 @@ static void design_analog(aeroserv_filter *f, int n, double wc, double h)
         i += 2;
         f->pole_re[np] = -wc * sin(psi), f->pole_im[np++] = wc * cos(psi);
         f->pole_re[np] = -wc * sin(psi), f->pole_im[np++] = -wc * cos(psi);
-        f->sec[m].order = 2, f->sec[m].a1 = sin(psi), m++;  /* the damping, for the response */
+        f->an.zeta[m] = sin(psi);
+        f->sec[m].order = 2, m++;
     }
     if (n % 2) {
         A[i * n + i] = -wc;
@@ -304,14 +304,15 @@ aeroserv_status aeroserv_filter_step(aeroserv_filter *f, double x, double *y)
     if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
         analog *an = &f->an;
         const int n = f->p.order;
-        if (an->started) {
+        if (f->in.started) {
+            const double x0 = f->in.x_prev;
             cblas_dgemv(CblasRowMajor, CblasNoTrans, n, n, 1.0, an->Phi, n, an->x, 1, 0.0, an->xn, 1);
-            cblas_daxpy(n, an->u_prev, an->G0, 1, an->xn, 1);
-            cblas_daxpy(n, x - an->u_prev, an->G1, 1, an->xn, 1);
+            cblas_daxpy(n, x0, an->G0, 1, an->xn, 1);
+            cblas_daxpy(n, x - x0, an->G1, 1, an->xn, 1);
             memcpy(an->x, an->xn, (size_t)n * sizeof an->x[0]);
         }
-        an->started = 1;
-        an->u_prev = x;
+        f->in.started = 1;
+        f->in.x_prev = x;
         *y = an->x[an->out];
         return AEROSERV_OK;
     }
@@ -334,19 +335,19 @@ aeroserv_status aeroserv_filter_feed(aeroserv_filter *f, double x, double span, 
     if (!isfinite(x)) return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "filter: feed: x = %g: not finite", x);
     const double dt = f->p.dt;
     if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
-        if (f->an.started && !(fabs(span - dt) <= 1e-9 * dt))
+        if (f->in.started && !(fabs(span - dt) <= 1e-9 * dt))
             return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                                   "filter: feed: span = %.17g: the analog filter steps exactly over dt = %.17g only",
                                   span, dt);
         return aeroserv_filter_step(f, x, y);
     }
-    if (!f->fd.started) { /* instant 0 */
-        aeroserv_status st = aeroserv_filter_step(f, x, &f->fd.y_held);
+    if (!f->in.started) { /* instant 0 */
+        aeroserv_status st = aeroserv_filter_step(f, x, &f->in.y_held);
         if (st != AEROSERV_OK) return st;
-        f->fd.started = 1;
-        f->fd.x_prev = x;
-        f->fd.pos = 0.0;
-        *y = f->fd.y_held;
+        f->in.started = 1;
+        f->in.x_prev = x;
+        f->in.pos = 0.0;
+        *y = f->in.y_held;
         return AEROSERV_OK;
     }
     if (!(span > 0 && isfinite(span)))
@@ -355,7 +356,7 @@ aeroserv_status aeroserv_filter_feed(aeroserv_filter *f, double x, double span, 
     if (!(r <= 1e7))
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "filter: feed: span = %g: more than 1e7 filter intervals of dt = %g", span, dt);
-    const double p0 = f->fd.pos, x0 = f->fd.x_prev;
+    const double p0 = f->in.pos, x0 = f->in.x_prev;
     double pe = p0 + r;
     /* an end within 1e-9 of an own instant is that instant: the sampling instants of a
      * caller whose step divides a whole number of filter intervals meet one exactly */
@@ -363,12 +364,12 @@ aeroserv_status aeroserv_filter_feed(aeroserv_filter *f, double x, double span, 
     if (near >= 1.0 && fabs(pe - near) <= 1e-9) pe = near;
     for (double j = 1.0; j <= pe; j += 1.0) {
         const double s = (j - p0) / (pe - p0);
-        aeroserv_status st = aeroserv_filter_step(f, s >= 1.0 ? x : x0 + s * (x - x0), &f->fd.y_held);
+        aeroserv_status st = aeroserv_filter_step(f, s >= 1.0 ? x : x0 + s * (x - x0), &f->in.y_held);
         if (st != AEROSERV_OK) return st;
     }
-    f->fd.pos = pe - floor(pe);
-    f->fd.x_prev = x;
-    *y = f->fd.y_held;
+    f->in.pos = pe - floor(pe);
+    f->in.x_prev = x;
+    *y = f->in.y_held;
     return AEROSERV_OK;
 }
 
@@ -377,9 +378,7 @@ aeroserv_status aeroserv_filter_reset(aeroserv_filter *f)
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     for (int j = 0; j < f->n_sec; j++) f->sec[j].s1 = f->sec[j].s2 = 0.0;
     memset(f->an.x, 0, sizeof f->an.x);
-    f->an.u_prev = 0.0;
-    f->an.started = 0;
-    memset(&f->fd, 0, sizeof f->fd);
+    memset(&f->in, 0, sizeof f->in);
     aeroserv__err_clear(&f->err);
     return AEROSERV_OK;
 }
@@ -395,7 +394,7 @@ aeroserv_status aeroserv_filter_get_response(const aeroserv_filter *f, double om
         for (int j = 0; j < f->n_sec; j++) {
             const section *s = &f->sec[j];
             if (s->order == 2) { /* wc^2 / (wc^2 - w^2 + 2 i zeta wc w): arg of the denominator in [0, pi] */
-                double dr = wc * wc - omega * omega, di = 2.0 * s->a1 * wc * omega;
+                double dr = wc * wc - omega * omega, di = 2.0 * f->an.zeta[j] * wc * omega;
                 mag *= wc * wc / hypot(dr, di);
                 ph -= atan2(di, dr);
             } else {
@@ -466,8 +465,8 @@ void aeroserv__filter_state_save(const aeroserv_filter *f, double *v)
     if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
         const int n = f->p.order;
         for (int i = 0; i < n; i++) v[i] = f->an.x[i];
-        v[n] = f->an.u_prev;
-        v[n + 1] = (double)f->an.started;
+        v[n] = f->in.x_prev;
+        v[n + 1] = (double)f->in.started;
         return;
     }
     for (int j = 0; j < f->n_sec; j++) {
@@ -475,7 +474,7 @@ void aeroserv__filter_state_save(const aeroserv_filter *f, double *v)
         v[2 * j + 1] = f->sec[j].s2;
     }
     double *w = v + 2 * f->n_sec;
-    w[0] = (double)f->fd.started, w[1] = f->fd.x_prev, w[2] = f->fd.pos, w[3] = f->fd.y_held;
+    w[0] = (double)f->in.started, w[1] = f->in.x_prev, w[2] = f->in.pos, w[3] = f->in.y_held;
 }
 
 void aeroserv__filter_state_load(aeroserv_filter *f, const double *v)
@@ -483,8 +482,8 @@ void aeroserv__filter_state_load(aeroserv_filter *f, const double *v)
     if (f->p.kind == AEROSERV_FILTER_ANALOG_BUTTERWORTH) {
         const int n = f->p.order;
         for (int i = 0; i < n; i++) f->an.x[i] = v[i];
-        f->an.u_prev = v[n];
-        f->an.started = v[n + 1] != 0.0;
+        f->in.x_prev = v[n];
+        f->in.started = v[n + 1] != 0.0;
         return;
     }
     for (int j = 0; j < f->n_sec; j++) {
@@ -492,5 +491,5 @@ void aeroserv__filter_state_load(aeroserv_filter *f, const double *v)
         f->sec[j].s2 = v[2 * j + 1];
     }
     const double *w = v + 2 * f->n_sec;
-    f->fd.started = w[0] != 0.0, f->fd.x_prev = w[1], f->fd.pos = w[2], f->fd.y_held = w[3];
+    f->in.started = w[0] != 0.0, f->in.x_prev = w[1], f->in.pos = w[2], f->in.y_held = w[3];
 }

@@ -38,22 +38,8 @@ typedef struct run {
 static void closed_loop(int steps_per_sample, aeroserv_adaptive_filter_model model, run *out)
 {
     rig_spec p;
-    rig_spec_init(&p);
-    p.airfoil = "NACA64A006";
-    p.n_surface = 48;
-    p.n_layers = 12;
-    p.first_height = 0.02;
-    p.mach = 0.85;
+    rig_spec_fig12(&p, steps_per_sample);
     p.steady_orders = 6;
-    p.sp.n_dof = 2;
-    p.sp.a = -0.2;
-    p.sp.x_alpha = 0.2;
-    p.sp.r_alpha2 = 0.3025;
-    p.sp.omega_h_ratio = 0.3;
-    p.sp.mu = 50;
-    p.sp.u_reduced = 3.0;
-    p.scheme = AEROSERV_COUPLED_DUAL;
-    p.steps_per_period = 5.0 * steps_per_sample; /* T_e = 0.4 pi / omega_alpha = period / 5 */
     p.dual_max_inner = 200;
     p.dual_orders = 4;
     rig r;

@@ -51,6 +51,29 @@ static inline void rig_spec_init(rig_spec *p)
     p->scheme = AEROSERV_COUPLED_EXPLICIT;
 }
 
+/* The paper's Fig. 12 section (NACA 64A006, M 0.85, U 3, mu 50, 2 DOF: a -0.2, x_alpha 0.2,
+ * r_alpha^2 0.3025, omega_h/omega_alpha 0.3) on a 48 x 12 mesh, dual time with
+ * steps_per_sample steps per default sampling time 0.4 pi / omega_alpha (a fifth of the
+ * pitch period). The steady start and the inner iterations are the caller's. */
+static inline void rig_spec_fig12(rig_spec *p, int steps_per_sample)
+{
+    rig_spec_init(p);
+    p->airfoil = "NACA64A006";
+    p->n_surface = 48;
+    p->n_layers = 12;
+    p->first_height = 0.02;
+    p->mach = 0.85;
+    p->sp.n_dof = 2;
+    p->sp.a = -0.2;
+    p->sp.x_alpha = 0.2;
+    p->sp.r_alpha2 = 0.3025;
+    p->sp.omega_h_ratio = 0.3;
+    p->sp.mu = 50;
+    p->sp.u_reduced = 3.0;
+    p->scheme = AEROSERV_COUPLED_DUAL;
+    p->steps_per_period = 5.0 * steps_per_sample;
+}
+
 static inline void rig_make_spec(rig *r, const rig_spec *p)
 {
     memset(r, 0, sizeof *r);

@@ -29,22 +29,9 @@
 static void rig_make(rig *r, int steady, int n_dof, int steps_per_sample)
 {
     rig_spec p;
-    rig_spec_init(&p);
-    p.airfoil = "NACA64A006";
-    p.n_surface = 48;
-    p.n_layers = 12;
-    p.first_height = 0.02;
-    p.mach = 0.85;
+    rig_spec_fig12(&p, steps_per_sample);
     p.steady_orders = steady ? 6 : 0;
     p.sp.n_dof = n_dof;
-    p.sp.a = -0.2;
-    p.sp.x_alpha = 0.2;
-    p.sp.r_alpha2 = 0.3025;
-    p.sp.omega_h_ratio = 0.3;
-    p.sp.mu = 50;
-    p.sp.u_reduced = 3.0;
-    p.scheme = AEROSERV_COUPLED_DUAL;
-    p.steps_per_period = 5.0 * steps_per_sample; /* T_e = 0.4 pi / omega_alpha = period / 5 */
     p.dual_max_inner = 40;
     p.dual_orders = 2.5;
     rig_make_spec(r, &p);
