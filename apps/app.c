@@ -339,7 +339,12 @@ void app_steady_opts(const aeroserv_case *c, aeroserv_flow_steady_opts *o)
     o->orders = get_real(c, "steady", "orders");
     o->load_tol = get_real(c, "steady", "load_tol");
     o->progress_every = (int)get_int(c, "steady", "progress_every");
-    o->scheme = strcmp(get_str(c, "steady", "scheme"), "rk5") == 0 ? AEROSERV_STEADY_RK5 : AEROSERV_STEADY_LUSGS;
+    {
+        const char *sch = get_str(c, "steady", "scheme");
+        o->scheme = strcmp(sch, "rk5") == 0      ? AEROSERV_STEADY_RK5
+                     : strcmp(sch, "newton") == 0 ? AEROSERV_STEADY_NEWTON
+                                                  : AEROSERV_STEADY_LUSGS;
+    }
     o->cfl_start = get_real(c, "steady", "cfl_start");
     o->cfl_max = get_real(c, "steady", "cfl_max");
     o->cfl_growth = get_real(c, "steady", "cfl_growth");

@@ -25,8 +25,8 @@ typedef struct cl_cfg {
     double dt;                     /* flow step */
     double dt_stable;              /* explicit stable step of the steady flow */
     long nps, samples;
-    int dual, max_inner;
-    double orders;
+    int dual, max_inner, dual_scheme;
+    double orders, dual_cfl;
     int compare;
     aeroserv_adaptive_params ap;   /* without the handles */
     const aeroserv_mesh *mesh;
@@ -51,29 +51,33 @@ typedef struct cl_result {
     aeroserv_status status;
     char msg[2048];
     long inner_total;
+    long unconverged;              /* dual steps whose inner iterations stopped at the cap */
     double wall_s;
     long restart_step;             /* flow steps restored from the checkpoint; -1: a fresh start */
 } cl_result;
 
 /* The application blob of a closedloop checkpoint (after the loop's own state): a tag
  * and the inner-iteration total of the summary, little-endian. */
-#define CL_BLOB_SIZE 16
-static const char CL_MAGIC[8] = {'A', 'S', 'C', 'L', 'R', 'U', 'N', '1'};
+#define CL_BLOB_SIZE 24
+static const char CL_MAGIC[8] = {'A', 'S', 'C', 'L', 'R', 'U', 'N', '2'};
 
-static void blob_put(unsigned char *b, long inner_total)
+static void blob_put(unsigned char *b, long inner_total, long unconverged)
 {
     memcpy(b, CL_MAGIC, sizeof CL_MAGIC);
-    uint64_t v = (uint64_t)inner_total;
+    uint64_t v = (uint64_t)inner_total, u = (uint64_t)unconverged;
     for (int k = 0; k < 8; k++) b[8 + k] = (unsigned char)(v >> (8 * k));
+    for (int k = 0; k < 8; k++) b[16 + k] = (unsigned char)(u >> (8 * k));
 }
 
-static int blob_get(const unsigned char *b, size_t n, long *inner_total)
+static int blob_get(const unsigned char *b, size_t n, long *inner_total, long *unconverged)
 {
     if (n != CL_BLOB_SIZE || memcmp(b, CL_MAGIC, sizeof CL_MAGIC) != 0) return -1;
-    uint64_t v = 0;
+    uint64_t v = 0, u = 0;
     for (int k = 7; k >= 0; k--) v = (v << 8) | b[8 + k];
-    if (v > (uint64_t)LONG_MAX) return -1;
+    for (int k = 7; k >= 0; k--) u = (u << 8) | b[16 + k];
+    if (v > (uint64_t)LONG_MAX || u > (uint64_t)LONG_MAX) return -1;
     *inner_total = (long)v;
+    *unconverged = (long)u;
     return 0;
 }
 
@@ -293,6 +297,8 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     cp.hinge_x = g->x_hinge;
     cp.dual_max_inner = g->max_inner;
     cp.dual_orders = g->orders;
+    cp.dual_scheme = g->dual_scheme;
+    cp.dual_cfl = g->dual_cfl;
     cp.error_text = err;
     cp.error_text_size = sizeof err;
     if ((s = aeroserv_coupled_create(&cp, &cpl)) != AEROSERV_OK) {
@@ -320,7 +326,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     if (restart) {
         size_t got = 0;
         s = aeroserv_adaptive_checkpoint_read(ad, ck->restart, blob, sizeof blob, &got);
-        if (s == AEROSERV_OK && blob_get(blob, got, &r->inner_total) != 0) {
+        if (s == AEROSERV_OK && blob_get(blob, got, &r->inner_total, &r->unconverged) != 0) {
             app_error("%s: restart: %s: an adaptive-loop checkpoint, but not of aeroserv closedloop", label,
                       ck->restart);
             goto out;
@@ -360,8 +366,9 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
         aeroserv_coupled_report rep;
         aeroserv_coupled_get_report(cpl, &rep);
         r->inner_total += rep.inner;
+        if (g->dual && rep.inner_orders < g->orders) r->unconverged++;
         if (ck->write && g->checkpoint_every > 0 && ((i + 1) % g->checkpoint_every == 0 || i + 1 == total)) {
-            blob_put(blob, r->inner_total);
+            blob_put(blob, r->inner_total, r->unconverged);
             s = aeroserv_adaptive_checkpoint_write(ad, ck->write, blob, sizeof blob);
             if (s != AEROSERV_OK) {
                 r->status = s;
@@ -562,6 +569,9 @@ int cmd_closedloop(const app_options *o)
     g.dual = strcmp(app_string(c, "control", "scheme"), "dual") == 0;
     g.max_inner = (int)app_int(c, "control", "dual_max_inner");
     g.orders = app_real(c, "control", "dual_orders");
+    g.dual_scheme = strcmp(app_string(c, "control", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
+                                                                                    : AEROSERV_STEADY_LUSGS;
+    g.dual_cfl = app_real(c, "control", "dual_cfl");
     aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
     {
         const char *file = NULL;
@@ -611,6 +621,14 @@ int cmd_closedloop(const app_options *o)
         goto out;
     }
     g.dt = g.te / (double)g.nps;
+    if (!g.dual && g.dt_stable > 0 && g.dt > g.dt_stable * (1.0 + 1e-9)) {
+        char origin[512];
+        app_key_origin(c, "control", "steps_per_sample", origin, sizeof origin);
+        app_error("%s: the time step T_e/%ld = %g exceeds the explicit stability limit %g of scheme = explicit "
+                  "(CFL %g of [flow]): use steps_per_sample = 0 (automatic) or at least %.0f",
+                  origin, g.nps, g.dt, g.dt_stable, app_real(c, "flow", "cfl"), ceil(g.te / g.dt_stable));
+        goto out;
+    }
 
     /* checkpoints: closedloop.checkpoint (closed loop) and closedloop_open.checkpoint (open
      * loop) in the output directory; a restart continues the closed loop from the file
@@ -631,10 +649,6 @@ int cmd_closedloop(const app_options *o)
     if (run_loop(c, &g, 0, &ck_closed, &rc_closed, &prog, "closed loop") < 0) goto out;
     if (rc_closed.status != AEROSERV_OK) {
         app_error("closed loop: %s", rc_closed.msg);
-        if (!g.dual && g.dt_stable > 0 && g.dt > g.dt_stable)
-            app_error("the time step %g exceeds the stable estimate %g: use [control] steps_per_sample = 0 or more "
-                      "than %ld",
-                      g.dt, g.dt_stable, g.nps);
     }
     if (g.compare) {
         int orc = run_loop(c, &g, 1, &ck_open, &rc_open, &prog, "open loop");
@@ -651,6 +665,10 @@ int cmd_closedloop(const app_options *o)
 
     /* summary */
     cl_env ec, eo;
+    if (g.dual && rc_closed.unconverged > 0)
+        app_error("warning: closed loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
+                  "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
+                  rc_closed.unconverged, rc_closed.nw, g.max_inner, g.orders);
     envelope(&g, &rc_closed, &ec);
     if (op) envelope(&g, op, &eo);
     aeroserv_actuator_params acp;
@@ -686,8 +704,11 @@ int cmd_closedloop(const app_options *o)
         app_real(c, "control", "t_e"), g.nps, g.dt,
         g.dual ? "dual time stepping" : "explicit five-stage Runge-Kutta");
     if (g.dual)
-        ADD("  dual time      %.1f inner iterations per step on average (at most %d, %g orders)\n",
-            rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders);
+        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
+            "steps stopped at the cap unconverged\n",
+            g.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
+            rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders,
+            rc_closed.unconverged, rc_closed.nw);
     char filt[96];
     if (g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
         snprintf(filt, sizeof filt, "analog Butterworth filter order %d", g.ap.filter_order);

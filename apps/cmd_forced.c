@@ -318,6 +318,14 @@ int cmd_forced(const app_options *o)
         spc = s < 1 ? 1 : (long)s;
     }
     const double dt = period / (double)spc;
+    if (!dual && dt > dt_stable * (1.0 + 1e-9)) {
+        char origin[512];
+        app_key_origin(c, "motion", "steps_per_cycle", origin, sizeof origin);
+        app_error("%s: the time step period/%ld = %g exceeds the explicit stability limit %g of scheme = explicit "
+                  "(CFL %g of [flow]): use steps_per_cycle = 0 (automatic) or at least %.0f",
+                  origin, spc, dt, dt_stable, app_real(c, "flow", "cfl"), ceil(period / dt_stable));
+        goto out;
+    }
     const long total = cycles * spc;
     if (total > 20000000L) {
         app_error("%ld cycles of %ld steps: too many steps (at most 20000000)", cycles, spc);
@@ -340,13 +348,17 @@ int cmd_forced(const app_options *o)
     aeroserv_flow_dual_opts_init(&dopt);
     dopt.max_inner = (int)app_int(c, "motion", "dual_max_inner");
     dopt.orders = app_real(c, "motion", "dual_orders");
+    dopt.scheme = strcmp(app_string(c, "motion", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
+                                                                               : AEROSERV_STEADY_LUSGS;
+    dopt.cfl = app_real(c, "motion", "dual_cfl");
     aeroserv_flow_dual_report drep;
     memset(&drep, 0, sizeof drep);
-    long inner_total = 0;
+    long inner_total = 0, unconverged = 0;
     for (long s = 1; s <= total; s++) {
         if (dual) {
             st = aeroserv_flow_step_dual(flow, dt, motion_cb, &mo, &dopt, &drep);
             inner_total += drep.inner;
+            if (st == AEROSERV_OK && !drep.converged) unconverged++;
         } else {
             st = aeroserv_flow_step(flow, dt, motion_cb, &mo);
         }
@@ -355,10 +367,6 @@ int cmd_forced(const app_options *o)
             const double tf = aeroserv_flow_get_time(flow) - mo.t0;
             app_error("step %ld (t = %g, omega t/2pi = %.4f): %s", s, tf, tf / period, aeroserv_flow_last_error(flow));
             if (mo.def_status != AEROSERV_OK) app_error("deformer: %s", aeroserv_deformer_last_error(def));
-            if (!dual && dt > dt_stable)
-                app_error("the time step %g exceeds the stable estimate %g: use [motion] steps_per_cycle = 0 or "
-                          "more than %ld",
-                          dt, dt_stable, spc);
             write_history(dir, hist, rows);
             goto out;
         }
@@ -408,6 +416,10 @@ int cmd_forced(const app_options *o)
         ref = mo.pb + (mo.b1 > 0 ? 0 : PI);
         ref_name = "beta(t)";
     }
+    if (dual && unconverged > 0)
+        app_error("warning: %ld of %ld dual-time steps stopped at the inner-iteration cap ([motion] dual_max_inner = "
+                  "%d) short of the %g orders asked (docs/theory.md §7.1)",
+                  unconverged, total, dopt.max_inner, dopt.orders);
     size_t cap = 4096 + 160 * (size_t)cycles;
     char *sum = malloc(cap);
     if (!sum) {
@@ -426,8 +438,10 @@ int cmd_forced(const app_options *o)
     ADD("  time step      %.6g (%ld per cycle; explicit stable estimate %.6g), %ld cycles, %ld steps\n", dt, spc,
         dt_stable, cycles, total);
     if (dual)
-        ADD("  scheme         dual time (BDF2), %.1f inner iterations per step on average (at most %d, %g orders)\n",
-            (double)inner_total / (double)total, dopt.max_inner, dopt.orders);
+        ADD("  scheme         dual time (BDF2, %s), %.1f inner iterations per step on average (at most %d, %g "
+            "orders); %ld of %ld steps stopped at the cap unconverged\n",
+            dopt.scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS", (double)inner_total / (double)total,
+            dopt.max_inner, dopt.orders, unconverged, total);
     else
         ADD("  scheme         explicit five-stage Runge-Kutta (the paper's)\n");
     if (start_steady)

@@ -38,6 +38,9 @@ int ol_config_read(const aeroserv_case *c, ol_config *cfg)
     cfg->periods = app_real(c, "openloop", "periods");
     cfg->max_inner = (int)app_int(c, "openloop", "dual_max_inner");
     cfg->orders = app_real(c, "openloop", "dual_orders");
+    cfg->dual_scheme = strcmp(app_string(c, "openloop", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
+                                                                                       : AEROSERV_STEADY_LUSGS;
+    cfg->dual_cfl = app_real(c, "openloop", "dual_cfl");
     cfg->q0[0] = app_real(c, "openloop", "h0");
     cfg->q0[1] = app_real(c, "openloop", "alpha0") * DEG;
     cfg->q0[2] = app_real(c, "openloop", "beta0") * DEG;
@@ -223,11 +226,11 @@ static void record_row(ol_run *r, long step)
 /* The user blob of an openloop checkpoint: this header, then the history rows 0 .. step. */
 typedef struct ol_blob {
     char magic[8];
-    int64_t step, spp, ncol, inner_total;
+    int64_t step, spp, ncol, inner_total, unconverged;
     double dt;
 } ol_blob;
 
-static const char OL_MAGIC[8] = {'A', 'S', 'O', 'L', 'H', 'I', 'S', '1'};
+static const char OL_MAGIC[8] = {'A', 'S', 'O', 'L', 'H', 'I', 'S', '2'};
 
 static int write_checkpoint(ol_run *r, long step)
 {
@@ -244,6 +247,7 @@ static int write_checkpoint(ol_run *r, long step)
     h.spp = r->spp;
     h.ncol = OL_NCOL;
     h.inner_total = r->inner_total;
+    h.unconverged = r->unconverged;
     h.dt = r->dt;
     memcpy(blob, &h, sizeof h);
     memcpy(blob + sizeof h, r->hist, hb);
@@ -304,6 +308,7 @@ static int read_checkpoint(ol_run *r)
     r->rows = (size_t)h.step + 1;
     r->step0 = (long)h.step;
     r->inner_total = (long)h.inner_total;
+    r->unconverged = (long)h.unconverged;
     free(blob);
     return 0;
 }
@@ -318,6 +323,7 @@ int ol_run_exec(ol_run *r)
     r->rows = 0;
     r->step0 = 0;
     r->inner_total = 0;
+    r->unconverged = 0;
     r->inner_last = 0;
     r->classified = 0;
     r->kind = AEROSERV_RESPONSE_UNKNOWN;
@@ -341,6 +347,13 @@ int ol_run_exec(ol_run *r)
     }
     r->spp = spp;
     r->dt = r->period / (double)spp;
+    if (!cfg->dual && r->dt > r->dt_stable * (1.0 + 1e-9)) {
+        snprintf(r->msg, sizeof r->msg,
+                 "[openloop] steps_per_period = %ld: the time step %g exceeds the explicit stability limit %g of scheme "
+                 "= explicit (CFL of [flow]): use steps_per_period = 0 (automatic) or at least %.0f",
+                 spp, r->dt, r->dt_stable, ceil(r->period / r->dt_stable));
+        return -1;
+    }
     double tot = floor(r->periods * (double)spp + 0.5);
     if (!(tot <= (double)MAX_STEPS)) {
         snprintf(r->msg, sizeof r->msg, "%g periods of %ld steps: too many steps (at most %ld)", r->periods, spp,
@@ -369,6 +382,8 @@ int ol_run_exec(ol_run *r)
     cp.hinge_y = 0.0;
     cp.dual_max_inner = cfg->max_inner;
     cp.dual_orders = cfg->orders;
+    cp.dual_scheme = cfg->dual_scheme;
+    cp.dual_cfl = cfg->dual_cfl;
     cp.error_text = err;
     cp.error_text_size = sizeof err;
     st = aeroserv_coupled_create(&cp, &r->cpl);
@@ -407,6 +422,7 @@ int ol_run_exec(ol_run *r)
         aeroserv_coupled_get_report(r->cpl, &rep);
         r->inner_last = rep.inner;
         r->inner_total += rep.inner;
+        if (cfg->dual && rep.inner_orders < cfg->orders) r->unconverged++;
         record_row(r, s);
         if (r->checkpoint_path && r->checkpoint_every > 0 && (s % r->checkpoint_every == 0 || s == r->total) &&
             write_checkpoint(r, s) != 0) {
@@ -628,6 +644,10 @@ int cmd_openloop(const app_options *o)
     if (er > 0) app_error("%s", run.msg);
     if (write_history(dir, &run) != 0) goto out;
 
+    if (cfg.dual && run.unconverged > 0)
+        app_error("warning: %ld of %ld dual-time steps stopped at the inner-iteration cap ([openloop] dual_max_inner "
+                  "= %d) short of the %g orders asked (docs/theory.md §7.1)",
+                  run.unconverged, run.rows > 1 ? (long)run.rows - 1 : 0L, cfg.max_inner, cfg.orders);
     /* summary */
     size_t cap = 8192, len = 0;
     sum = malloc(cap);
@@ -656,8 +676,11 @@ int cmd_openloop(const app_options *o)
     ADD("  time step      %.6g (%ld per pitch period; explicit stable estimate %.6g), %g periods, %ld steps\n", run.dt,
         run.spp, run.dt_stable, run.periods, run.total);
     if (cfg.dual)
-        ADD("  scheme         dual time (BDF2), %.1f inner iterations per step on average (at most %d, %g orders)\n",
-            run.rows > 1 ? (double)run.inner_total / (double)(run.rows - 1) : 0.0, cfg.max_inner, cfg.orders);
+        ADD("  scheme         dual time (BDF2, %s), %.1f inner iterations per step on average (at most %d, %g "
+            "orders); %ld of %ld steps stopped at the cap unconverged\n",
+            cfg.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
+            run.rows > 1 ? (double)run.inner_total / (double)(run.rows - 1) : 0.0, cfg.max_inner, cfg.orders,
+            run.unconverged, run.rows > 1 ? (long)run.rows - 1 : 0L);
     else
         ADD("  scheme         explicit five-stage Runge-Kutta, flow and structure in the same stages (the paper's)\n");
     if (run.restart_path)

@@ -14,8 +14,8 @@ typedef struct ol_config {
     int dual;                     /* [openloop] scheme = dual */
     long steps_per_period;        /* as in the case: 0 = automatic */
     double periods;               /* run length in pitch periods */
-    int max_inner;
-    double orders;
+    int max_inner, dual_scheme;   /* dual_scheme: AEROSERV_STEADY_LUSGS or _NEWTON */
+    double orders, dual_cfl;
     double q0[3];                 /* initial h/b, alpha, beta (rad) */
     double qd0_scaled[3];         /* initial velocities per unit omega_alpha t: h'/b, alpha', beta' */
     int start_steady;             /* [openloop] start = steady */
@@ -62,6 +62,7 @@ typedef struct ol_run {
     double *hist;                 /* (total + 1) x OL_NCOL rows: step 0 .. total */
     size_t rows;
     long inner_total;
+    long unconverged;             /* dual steps whose inner iterations stopped at the cap */
     int inner_last;
     aeroserv_status status;       /* AEROSERV_OK, or the failure that stopped the run */
     char msg[2048];               /* its message */

@@ -124,7 +124,12 @@ static inline void cs_steady_opts(const aeroserv_case *c, aeroserv_flow_steady_o
     so->orders = cs_real(c, "steady", "orders");
     so->max_iter = (int)cs_int(c, "steady", "max_iter");
     so->load_tol = cs_real(c, "steady", "load_tol");
-    so->scheme = strcmp(cs_string(c, "steady", "scheme"), "rk5") == 0 ? AEROSERV_STEADY_RK5 : AEROSERV_STEADY_LUSGS;
+    {
+        const char *sch = cs_string(c, "steady", "scheme");
+        so->scheme = strcmp(sch, "rk5") == 0      ? AEROSERV_STEADY_RK5
+                     : strcmp(sch, "newton") == 0 ? AEROSERV_STEADY_NEWTON
+                                                  : AEROSERV_STEADY_LUSGS;
+    }
     so->cfl_start = cs_real(c, "steady", "cfl_start");
     so->cfl_max = cs_real(c, "steady", "cfl_max");
     so->cfl_growth = cs_real(c, "steady", "cfl_growth");

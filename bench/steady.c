@@ -1,8 +1,33 @@
 /* bench/steady: steady NACA 0012 (M 0.8, alpha 1.25 deg) to 10 orders with the LU-SGS
- * solver, then 200 iterations of the explicit RK5 scheme to measure the cost per edge and
+ * solver and with Newton-Krylov, then 200 iterations of the explicit RK5 scheme to measure the cost per edge and
  * Runge-Kutta stage.
  *   steady [mesh.su2 | NACA0012:ns:nl] */
 #include "bench_common.h"
+
+typedef struct steady_run {
+    aeroserv_status st;
+    aeroserv_flow_steady_report r;
+    aeroserv_flow_loads L;
+    double t;
+    long krylov;
+} steady_run;
+
+/* A flow from the freestream converged to 10 orders by one scheme. */
+static aeroserv_flow *solve(const aeroserv_flow_params *fp, int scheme, int max_iter, steady_run *out)
+{
+    aeroserv_flow *f = NULL;
+    if (aeroserv_flow_create(fp, &f) != AEROSERV_OK) return NULL;
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.scheme = scheme;
+    o.max_iter = max_iter;
+    double t0 = bench_now();
+    out->st = aeroserv_flow_solve_steady(f, &o, &out->r);
+    out->t = bench_now() - t0;
+    aeroserv_flow_get_loads(f, &out->L);
+    out->krylov = aeroserv_flow_get_krylov_total(f);
+    return f;
+}
 
 int main(int argc, char **argv)
 {
@@ -17,17 +42,11 @@ int main(int argc, char **argv)
     fp.mesh = m;
     fp.mach = 0.8;
     fp.alpha_deg = 1.25;
-    aeroserv_flow *f = NULL;
-    if (aeroserv_flow_create(&fp, &f) != AEROSERV_OK) return 1;
-    aeroserv_flow_steady_opts o;
-    aeroserv_flow_steady_opts_init(&o);
-    o.max_iter = 50000;
-    aeroserv_flow_steady_report r;
-    t0 = bench_now();
-    aeroserv_status st = aeroserv_flow_solve_steady(f, &o, &r);
-    double t_lusgs = bench_now() - t0;
-    aeroserv_flow_loads L;
-    aeroserv_flow_get_loads(f, &L);
+    steady_run lu, nk;
+    aeroserv_flow *f = solve(&fp, AEROSERV_STEADY_LUSGS, 50000, &lu);
+    aeroserv_flow *fn = solve(&fp, AEROSERV_STEADY_NEWTON, 2000, &nk);
+    if (!f || !fn) return 1;
+    aeroserv_flow_destroy(fn);
     /* explicit RK5 cost: 200 iterations from the converged state */
     aeroserv_flow_steady_opts rk;
     aeroserv_flow_steady_opts_init(&rk);
@@ -43,14 +62,17 @@ int main(int argc, char **argv)
     printf("edges           %zu\n", n.n_edges);
     printf("mesh set-up     %.3f s\n", t_mesh);
     printf("LU-SGS          %s: %d iterations, %.2f orders, %.3f s (%.1f ns per edge per iteration)\n",
-           st == AEROSERV_OK ? "converged" : "NOT converged", r.iterations, r.orders, t_lusgs,
-           1e9 * t_lusgs / r.iterations / (double)n.n_edges);
-    printf("loads           Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", L.cl, L.cd, L.cm);
+           lu.st == AEROSERV_OK ? "converged" : "NOT converged", lu.r.iterations, lu.r.orders, lu.t,
+           1e9 * lu.t / lu.r.iterations / (double)n.n_edges);
+    printf("loads           Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", lu.L.cl, lu.L.cd, lu.L.cm);
+    printf("Newton-Krylov   %s: %d iterations (%ld GMRES iterations), %.2f orders, %.3f s\n",
+           nk.st == AEROSERV_OK ? "converged" : "NOT converged", nk.r.iterations, nk.krylov, nk.r.orders, nk.t);
+    printf("loads (Newton)  Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", nk.L.cl, nk.L.cd, nk.L.cm);
     printf("RK5             %d iterations, %.3f s: %.1f ns per edge per Runge-Kutta stage\n", rr.iterations, t_rk,
            1e9 * t_rk / rr.iterations / 5.0 / (double)n.n_edges);
     printf("peak memory     %.1f MiB (%.2f kB per node)\n", bench_peak_mib(),
            bench_peak_mib() * 1024.0 / (double)n.n_nodes);
     aeroserv_flow_destroy(f);
     aeroserv_mesh_destroy(m);
-    return st == AEROSERV_OK ? 0 : 2;
+    return lu.st == AEROSERV_OK && nk.st == AEROSERV_OK ? 0 : 2;
 }

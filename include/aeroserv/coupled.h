@@ -52,6 +52,9 @@ typedef struct aeroserv_coupled_params {
     void *log_user;              /**< its user pointer */
     char *error_text;            /**< optional buffer for a failed create's message */
     size_t error_text_size;      /**< its size */
+    int dual_scheme;             /**< dual: inner scheme, AEROSERV_STEADY_LUSGS (default) or
+                                      AEROSERV_STEADY_NEWTON (flow.h) @since 0.3 */
+    double dual_cfl;             /**< dual: pseudo-time CFL number (default 1000) @since 0.3 */
 } aeroserv_coupled_params;
 
 /** @brief What the last step did. */
@@ -61,6 +64,10 @@ typedef struct aeroserv_coupled_report {
     int inner;                   /**< dual: inner iterations of the last step (0 explicit) */
     double inner_orders;         /**< dual: residual drop reached */
 } aeroserv_coupled_report;
+
+/** @brief Dual-time steps since create whose inner iterations stopped at dual_max_inner
+ *         without the asked residual drop (0 for the explicit scheme). @since 0.3 */
+AEROSERV_API long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c);
 
 /** @brief Defaults. @param[out] p parameters. @since 0.1 */
 AEROSERV_API void aeroserv_coupled_params_init(aeroserv_coupled_params *p);

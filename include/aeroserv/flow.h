@@ -98,6 +98,10 @@ typedef struct aeroserv_flow_steady_opts {
     double cfl_max;          /**< LU-SGS: largest CFL number (default 1000) */
     double cfl_growth;       /**< LU-SGS: CFL factor per iteration (default 1.1) */
     double omega;            /**< LU-SGS: relaxation of the implicit spectral radius, 1..4 (default 1) */
+    int krylov_max;          /**< Newton-Krylov: GMRES iterations per iteration, at most (default 30) @since 0.3 */
+    double krylov_tol;       /**< Newton-Krylov: relative linear residual asked (default 0.05) @since 0.3 */
+    double newton_cfl_max;   /**< Newton-Krylov: largest CFL number; it starts at cfl_start and grows as
+                                  cfl_start residual0/residual (default 1e6) @since 0.3 */
 } aeroserv_flow_steady_opts;
 
 /** @brief Steady iteration schemes. */
@@ -107,7 +111,11 @@ enum aeroserv_steady_scheme {
     AEROSERV_STEADY_LUSGS = 0,
     /** Five-stage Runge-Kutta with local time steps (CFL of the params) and optional
      *  implicit residual smoothing: the paper's explicit scheme. */
-    AEROSERV_STEADY_RK5 = 1
+    AEROSERV_STEADY_RK5 = 1,
+    /** Newton-Krylov: GMRES on the full (JST) Jacobian taken matrix-free, preconditioned
+     *  by a block ILU(0) of the first-order linearisation, pseudo-time steps with a CFL
+     *  number (docs/theory.md §7.1). @since 0.3 */
+    AEROSERV_STEADY_NEWTON = 2
 };
 
 /** @brief What a steady solve did. */
@@ -195,9 +203,14 @@ typedef struct aeroserv_flow_dual_opts {
     int max_inner;           /**< pseudo-time iterations per physical step, at most (default 100) */
     double orders;           /**< stop the inner iterations when the unsteady density residual fell
                                   this many orders below its value at the first one (default 2) */
-    int scheme;              /**< inner scheme: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_RK5 */
+    int scheme;              /**< inner scheme: AEROSERV_STEADY_LUSGS (default), AEROSERV_STEADY_RK5 or
+                                  AEROSERV_STEADY_NEWTON */
     double cfl;              /**< pseudo-time CFL number (LU-SGS default 1000; RK5 uses the params' cfl) */
     double omega;            /**< LU-SGS relaxation (default 1) */
+    int krylov_max;          /**< Newton-Krylov: GMRES iterations per inner iteration, at most, 1..200
+                                  (default 30) @since 0.3 */
+    double krylov_tol;       /**< Newton-Krylov: relative linear residual asked of GMRES, (0, 1)
+                                  (default 0.05) @since 0.3 */
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */
@@ -207,6 +220,10 @@ typedef struct aeroserv_flow_dual_report {
     int converged;           /**< 1 if the drop asked for was reached */
     int order;               /**< time order of the step: 1 (first step, BDF1) or 2 (BDF2) */
 } aeroserv_flow_dual_report;
+
+/** @brief GMRES iterations of the Newton-Krylov scheme since the flow was created (steady
+ *         and dual-time solves together; 0 if the scheme was never used). @since 0.3 */
+AEROSERV_API long aeroserv_flow_get_krylov_total(const aeroserv_flow *flow);
 
 /** @brief Defaults. @since 0.1 */
 AEROSERV_API void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o);

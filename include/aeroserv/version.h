@@ -12,7 +12,7 @@
 /** @brief Major version of these headers; from 1.0 on, the same major means the same ABI. @since 0.1 */
 #define AEROSERV_VERSION_MAJOR 0
 /** @brief Minor version of these headers (before 1.0 each minor is a new ABI, SONAME 0.minor). @since 0.1 */
-#define AEROSERV_VERSION_MINOR 2
+#define AEROSERV_VERSION_MINOR 3
 /** @brief Patch version of these headers (fixes only, no interface change). @since 0.1 */
 #define AEROSERV_VERSION_PATCH 0
 

@@ -21,7 +21,11 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->hinge_x = 0.75;
     p->dual_max_inner = 100;
     p->dual_orders = 2.0;
+    p->dual_scheme = AEROSERV_STEADY_LUSGS;
+    p->dual_cfl = 1000.0;
 }
+
+long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c) { return c ? c->unconverged : 0; }
 
 void aeroserv_coupled_destroy(aeroserv_coupled *c) { free(c); }
 
@@ -74,6 +78,11 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     if (!p || p->struct_size < offsetof(aeroserv_coupled_params, error_text_size) + sizeof(size_t))
         return AEROSERV_ERR_INVALID_ARG;
     aeroserv__err_init(&e, p->log, p->log_user);
+    /* fields appended since 0.1 take their defaults when the caller's struct ends before them */
+    aeroserv_coupled_params pp;
+    aeroserv_coupled_params_init(&pp);
+    memcpy(&pp, p, p->struct_size < sizeof pp ? p->struct_size : sizeof pp);
+    p = &pp;
     aeroserv_status st;
     if (!p->flow || !p->structure || !p->deformer) {
         st = aeroserv__fail(&e, AEROSERV_ERR_INVALID_ARG, "coupled: flow, structure and deformer are all required");
@@ -90,6 +99,11 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     if (p->dual_max_inner < 1 || !(p->dual_orders > 0)) {
         st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: dual_max_inner = %d, dual_orders = %g: out of range",
                             p->dual_max_inner, p->dual_orders);
+        goto fail;
+    }
+    if ((p->dual_scheme != AEROSERV_STEADY_LUSGS && p->dual_scheme != AEROSERV_STEADY_NEWTON) || !(p->dual_cfl > 0)) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: dual_scheme = %d, dual_cfl = %g: out of range",
+                            p->dual_scheme, p->dual_cfl);
         goto fail;
     }
     aeroserv_coupled *c = calloc(1, sizeof *c);
@@ -109,6 +123,8 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     c->hy = p->hinge_y;
     c->dual_max_inner = p->dual_max_inner;
     c->dual_orders = p->dual_orders;
+    c->dual_scheme = p->dual_scheme;
+    c->dual_cfl = p->dual_cfl;
     c->n = aeroserv_structure_get_ndof(c->st);
     c->nn = p->flow->nn;
     *out = c;
@@ -261,6 +277,8 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         aeroserv_flow_dual_opts_init(&o);
         o.max_inner = c->dual_max_inner;
         o.orders = c->dual_orders;
+        o.scheme = c->dual_scheme;
+        o.cfl = c->dual_cfl;
         aeroserv_flow_dual_report r;
         st = aeroserv_flow_step_dual(c->flow, c->dt, dual_motion, c, &o, &r);
         if (st != AEROSERV_OK) {
@@ -270,6 +288,7 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         c->rep.inner = r.inner;
         c->rep.inner_orders = r.orders;
+        if (!r.converged) c->unconverged++;
         loads_of(c->flow, &sl);
         st = bdf_correct(c, &sl);
         if (st != AEROSERV_OK) return st;

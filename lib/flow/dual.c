@@ -18,10 +18,13 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->scheme = AEROSERV_STEADY_LUSGS;
     o->cfl = 1000.0;
     o->omega = 1.0;
+    o->krylov_max = 30;
+    o->krylov_tol = 0.05;
 }
 
 /* R* = (a V w - b Vn wn + c Vm1 wm1)/dt + R - G/dt into f->res (moving: G in f->tmp). */
-static void unsteady_residual(aeroserv_flow *f, double dt, double a, double b, double c, int moving)
+static void unsteady_residual(aeroserv_flow *f, double *const wv[AEROSERV__NV], double dt, double a, double b,
+                              double c, int moving)
 {
     const size_t nn = f->nn;
     const double idt = 1.0 / dt;
@@ -29,7 +32,7 @@ static void unsteady_residual(aeroserv_flow *f, double dt, double a, double b, d
     (void)nt;
     for (int q = 0; q < AEROSERV__NV; q++) {
         double *R = f->res[q];
-        const double *w = f->w[q], *wn = f->w0[q], *wm = f->wm1[q], *G = f->tmp[q];
+        const double *w = wv[q], *wn = f->w0[q], *wm = f->wm1[q], *G = f->tmp[q];
         AEROSERV__OMP(omp parallel for num_threads(nt) schedule(static))
         for (size_t i = 0; i < nn; i++) {
             double tder = a * f->vol[i] * w[i] - b * f->vol0[i] * wn[i];
@@ -38,6 +41,14 @@ static void unsteady_residual(aeroserv_flow *f, double dt, double a, double b, d
             if (moving) R[i] -= G[i] * idt;
         }
     }
+}
+
+void aeroserv__flow_eval(aeroserv_flow *f, double *const w[AEROSERV__NV], const aeroserv__flow_sys *sys)
+{
+    aeroserv__flow_primitives(f, w);
+    aeroserv__flow_dissipation(f, w, sys->inv_tau);
+    aeroserv__flow_residual(f, w, sys->inv_tau);
+    if (sys->dt > 0) unsteady_residual(f, w, sys->dt, sys->ca, sys->cb, sys->cc, sys->grid_terms);
 }
 
 aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_flow_motion_fn motion, void *user,
@@ -54,10 +65,12 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         o.struct_size = sizeof o;
     }
     if (o.max_inner < 1 || !(o.orders > 0) || !(o.cfl > 0) || !(o.omega >= 1 && o.omega <= 4) ||
-        (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5))
+        (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5 && o.scheme != AEROSERV_STEADY_NEWTON) ||
+        o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1))
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
-                              "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d)",
-                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme);
+                              "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
+                              "krylov_max %d, krylov_tol %g)",
+                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol);
     aeroserv_status st = AEROSERV_OK;
     const size_t nn = f->nn;
     /* BDF2 only with an equal previous step */
@@ -129,6 +142,8 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         }
     }
     const double inv_tau = grid_terms ? 1.0 / dt : 0.0;
+    const aeroserv__flow_sys sys = {dt, ca, cb, cc, grid_terms, inv_tau};
+    const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
     aeroserv_flow_dual_report r = {0, 0, 0, bdf2 ? 2 : 1};
     /* A state that turns non-physical inside the inner iterations (a strong transient met
      * with the large pseudo-time steps) is not the end of the step: the iterations restart
@@ -136,13 +151,10 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     double cfl_scale = 1.0;
     int spent = 0;
 retry:;
-    double res0 = 0;
+    double res0 = 0, res_prev = 0, nk_cfl = o.cfl;
     for (int it = 1; it <= o.max_inner; it++) {
-        if (o.scheme == AEROSERV_STEADY_LUSGS) {
-            aeroserv__flow_primitives(f, f->w);
-            aeroserv__flow_dissipation(f, f->w, inv_tau);
-            aeroserv__flow_residual(f, f->w, inv_tau);
-            unsteady_residual(f, dt, ca, cb, cc, grid_terms);
+        if (o.scheme != AEROSERV_STEADY_RK5) {
+            aeroserv__flow_eval(f, f->w, &sys);
             double res = aeroserv__flow_rms_density(f);
             if (it == 1) res0 = res > 0 ? res : 1e-300;
             r.inner = it;
@@ -152,7 +164,25 @@ retry:;
                 r.inner = it - 1;
                 break;
             }
-            aeroserv__flow_lusgs_update(f, o.cfl * cfl_scale, o.omega, ca / dt);
+            if (o.scheme == AEROSERV_STEADY_NEWTON) {
+                aeroserv__nk_stats ns;
+                /* switched evolution relaxation from the previous iteration: the CFL number
+                 * follows the residual's fall (at most doubling) and falls back, never below
+                 * the start, when the residual grows (docs/theory.md §7.1) */
+                if (it == 1) nk_cfl = o.cfl * cfl_scale;
+                else {
+                    double ratio = res > 0 ? res_prev / res : 2.0;
+                    nk_cfl *= ratio < 2.0 ? ratio : 2.0;
+                    if (nk_cfl < o.cfl * cfl_scale) nk_cfl = o.cfl * cfl_scale;
+                    if (nk_cfl > 1e4 * o.cfl) nk_cfl = 1e4 * o.cfl;
+                }
+                res_prev = res;
+                st = aeroserv__flow_nk_iterate(f, &sys, nk_cfl, &nko, &ns);
+                if (st != AEROSERV_OK) goto restore;
+                f->krylov_total += ns.krylov;
+            } else {
+                aeroserv__flow_lusgs_update(f, o.cfl * cfl_scale, o.omega, ca / dt);
+            }
         } else {
             /* RK5 in pseudo time, the physical time term treated point-implicitly */
             aeroserv__flow_copy_state(f->dw, f->w, nn); /* dw (unused by RK): w at the start of the inner step */
@@ -162,7 +192,7 @@ retry:;
                 if (k == 0)
                     for (size_t i = 0; i < nn; i++) f->dtl[i] = cfl_scale * f->cfl * f->vol[i] / f->lam[i];
                 aeroserv__flow_residual(f, f->w, inv_tau);
-                unsteady_residual(f, dt, ca, cb, cc, grid_terms);
+                unsteady_residual(f, f->w, dt, ca, cb, cc, grid_terms);
                 if (k == 0) {
                     double res = aeroserv__flow_rms_density(f);
                     if (it == 1) res0 = res > 0 ? res : 1e-300;

@@ -38,6 +38,9 @@ void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
     o->load_window = 200;
     o->progress_every = 50;
     o->scheme = AEROSERV_STEADY_LUSGS;
+    o->krylov_max = 30;
+    o->krylov_tol = 0.05;
+    o->newton_cfl_max = 1e6;
     o->cfl_start = 10.0;
     o->cfl_max = 1000.0;
     o->cfl_growth = 1.1;
@@ -97,6 +100,7 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     free(f->sw_prev_far);
     free(f->sw_now_far);
     aeroserv__flow_lusgs_free(f);
+    aeroserv__flow_nk_free(f);
     aeroserv__flow_partition_free(f);
     free(f);
 }
@@ -374,6 +378,8 @@ aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *f, double *dt)
     return AEROSERV_OK;
 }
 
+long aeroserv_flow_get_krylov_total(const aeroserv_flow *f) { return f ? f->krylov_total : 0; }
+
 aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow_steady_opts *opts,
                                            aeroserv_flow_steady_report *rep)
 {
@@ -395,7 +401,14 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
     aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};
     int hist_iter = 0;
-    const int implicit = o.scheme == AEROSERV_STEADY_LUSGS;
+    const int newton = o.scheme == AEROSERV_STEADY_NEWTON;
+    const int implicit = o.scheme == AEROSERV_STEADY_LUSGS || newton;
+    if (newton && !(o.krylov_max >= 1 && o.krylov_max <= 200 && o.krylov_tol > 0 && o.krylov_tol < 1 &&
+                    o.newton_cfl_max >= o.cfl_start))
+        return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                              "steady: Newton-Krylov needs 1 <= krylov_max <= 200, 0 < krylov_tol < 1, newton_cfl_max >= "
+                              "cfl_start (got %d, %g, %g)",
+                              o.krylov_max, o.krylov_tol, o.newton_cfl_max);
     if (implicit) {
         if (!(o.cfl_start > 0 && o.cfl_max >= o.cfl_start && o.cfl_growth >= 1 && o.omega >= 1 && o.omega <= 4))
             return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
@@ -405,8 +418,9 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     } else if (o.scheme != AEROSERV_STEADY_RK5) {
         return aeroserv__fail(&f->err, AEROSERV_ERR_INVALID_ARG, "steady: unknown scheme %d", o.scheme);
     }
-    double cfl = o.cfl_start;
+    double cfl = o.cfl_start, nk_fac = 1.0;
     int retries = 0;
+    const aeroserv__flow_sys nsys = {0, 0, 0, 0, 0, 0.0};
     for (int it = 1; it <= o.max_iter; it++) {
         aeroserv__flow_copy_state(f->w0, f->w, f->nn);
         if (implicit) {
@@ -415,17 +429,34 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
             aeroserv__flow_residual(f, f->w, 0.0);
             double res = aeroserv__flow_rms_density(f);
             if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
+            double applied = 1.0;
             r.residual = res;
-            aeroserv__flow_lusgs_update(f, cfl, o.omega, 0.0);
-            if (aeroserv__flow_find_bad(f, f->w) >= 0 && retries < 8) {
+            if (newton) {
+                /* switched evolution relaxation: the CFL number grows as the residual falls */
+                const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
+                aeroserv__nk_stats ns;
+                cfl = nk_fac * o.cfl_start * r.residual0 / (res > 0 ? res : 1e-300);
+                if (cfl > o.newton_cfl_max) cfl = o.newton_cfl_max;
+                aeroserv_status ks = aeroserv__flow_nk_iterate(f, &nsys, cfl, &nko, &ns);
+                if (ks != AEROSERV_OK) {
+                    if (rep) *rep = r;
+                    return ks;
+                }
+                f->krylov_total += ns.krylov;
+                applied = ns.update_scale;
+            } else {
+                aeroserv__flow_lusgs_update(f, cfl, o.omega, 0.0);
+            }
+            if ((aeroserv__flow_find_bad(f, f->w) >= 0 || applied < 0.1) && retries < 8) {
                 /* back off: restore and retry with a smaller CFL number */
                 aeroserv__flow_copy_state(f->w, f->w0, f->nn);
                 cfl = cfl / 4 > 0.5 ? cfl / 4 : 0.5;
+                nk_fac /= 4;
                 retries++;
                 it--;
                 continue;
             }
-            cfl = cfl * o.cfl_growth < o.cfl_max ? cfl * o.cfl_growth : o.cfl_max;
+            if (!newton) cfl = cfl * o.cfl_growth < o.cfl_max ? cfl * o.cfl_growth : o.cfl_max;
         }
         for (int k = 0; k < 5 && !implicit; k++) {
             aeroserv__flow_primitives(f, f->w);

@@ -89,6 +89,9 @@ struct aeroserv_flow {
     int *wall_order;
     size_t nwall_order;
     unsigned char *flap_face;        /* per boundary face: wall face aft of the hinge */
+    /* Newton-Krylov inner solver (newton.c), allocated on first use */
+    struct aeroserv__nk *nk;
+    long krylov_total;               /* GMRES iterations since create */
 };
 
 /* residual.c */
@@ -116,6 +119,42 @@ int aeroserv__flow_threads(const aeroserv_flow *f);
 aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f);
 void aeroserv__flow_lusgs_free(aeroserv_flow *f);
 void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, double diag_extra_over_dt);
+
+/* The system an inner iteration solves: the steady residual (dt = 0) or the residual of a
+ * dual-time step R* = (ca V w - cb Vn wn + cc Vm1 wm1)/dt + R - G/dt. */
+typedef struct aeroserv__flow_sys {
+    double dt, ca, cb, cc;
+    int grid_terms;          /* moving-grid terms (G, swept areas) present */
+    double inv_tau;          /* 1/dt with grid terms, else 0 */
+} aeroserv__flow_sys;
+
+/* dual.c: R*(w) into f->res (primitives, spectral radii and dissipation of w updated). */
+void aeroserv__flow_eval(aeroserv_flow *f, double *const w[AEROSERV__NV], const aeroserv__flow_sys *sys);
+
+/* newton.c: one Newton-Krylov iteration on f->w. f->res and the spectral radii must be
+ * those of f->w (aeroserv__flow_eval). The update is scaled down where it would cut a
+ * density or pressure by more than 20 % (stats->update_scale < 1). */
+typedef struct aeroserv__nk aeroserv__nk;
+typedef struct aeroserv__nk_opts {
+    int krylov_max;          /* GMRES iterations (Krylov space size), at most */
+    double krylov_tol;       /* relative drop of the linear residual asked */
+} aeroserv__nk_opts;
+typedef struct aeroserv__nk_stats {
+    int krylov;              /* GMRES iterations done */
+    double lin_drop;         /* linear residual reached / initial */
+    double update_scale;     /* fraction of the Newton update applied */
+} aeroserv__nk_stats;
+aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl,
+                                          const aeroserv__nk_opts *o, aeroserv__nk_stats *st);
+void aeroserv__flow_nk_free(aeroserv_flow *f);
+/* For the unit tests: y = A x with the assembled first-order Jacobian of f->w (factor = 0),
+ * or y = (ILU(0) of A)^-1 x (factor = 1); vectors interleaved, 4 per node. */
+aeroserv_status aeroserv__flow_nk_assemble_check(aeroserv_flow *f, const aeroserv__flow_sys *sys, const double *x,
+                                                 double *y, int factor);
+/* The first-order residual of w whose Jacobian the assembly is (edge spectral radii frozen
+ * at f->lame, the far field's taken from the state wlam), interleaved into out. */
+void aeroserv__flow_first_order_residual(aeroserv_flow *f, const aeroserv__flow_sys *sys, double *const w[AEROSERV__NV],
+                                         double *const wlam[AEROSERV__NV], double *out);
 
 /* geometry.c */
 /* Normals (and swept areas and GCL volumes when `from` is not NULL) at the midpoint of the

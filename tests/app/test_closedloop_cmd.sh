@@ -15,7 +15,12 @@ case="$src/cases/fig13_beta2.ini"
 rc=0
 "$exe" closedloop "$case" $small $short --output "$work/a" > "$work/a.txt" 2> "$work/a.err" || rc=$?
 [ $rc -eq 0 ] || { cat "$work/a.err"; fail "run exit status $rc"; }
-grep -v "gnuplot not found" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+grep -v -e "gnuplot not found" -e "stopped at the inner-iteration cap" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+# the steps that ended at the inner-iteration cap: counted in the summary, warned when any
+n=$(sed -n 's/.*; \([0-9]*\) of [0-9]* steps stopped at the cap unconverged$/\1/p' "$work/a.txt")
+[ -n "$n" ] || fail "no count of unconverged steps in the summary"
+if [ "$n" -gt 0 ]; then grep -q "$n of .* stopped at the inner-iteration cap" "$work/a.err" || fail "no warning of the $n unconverged steps"
+else grep -q "inner-iteration cap" "$work/a.err" && fail "a warning with no unconverged step"; fi
 for f in closedloop_samples.csv closedloop_steps.csv summary.txt; do [ -s "$work/a/$f" ] || fail "no $f"; done
 if command -v gnuplot >/dev/null; then
   head -c 8 "$work/a/comparison.png" | od -An -c | grep -q "P   N   G" || fail "comparison.png is not a PNG"
@@ -80,6 +85,12 @@ echo "killed, open loop restarted at step $step of 320"
 for f in closedloop_samples.csv closedloop_steps.csv; do
   cmp "$work/a/$f" "$work/k2/$f" || fail "$f after SIGKILL and restart differs"
 done
+# explicit steps far above the stability limit: refused before the run, naming the key
+rc=0; "$exe" closedloop "$case" $small $short --set control.scheme=explicit --no-png --output "$work/x" 2> "$work/x.err" || rc=$?
+[ $rc -eq 1 ] || fail "explicit T_e/4: exit status $rc"
+grep -q "command line: \[control\] steps_per_sample = 4: the time step T_e/4 = .* exceeds the explicit stability limit .*use steps_per_sample = 0 (automatic) or at least" "$work/x.err" \
+  || { cat "$work/x.err"; fail "explicit T_e/4 message"; }
+[ -e "$work/x/closedloop_samples.csv" ] && fail "explicit T_e/4: samples written"
 # a damaged checkpoint, one of another configuration, one of a longer run: refused
 cp "$work/h/closedloop.checkpoint" "$work/bad.checkpoint"
 printf 'X' | dd of="$work/bad.checkpoint" bs=1 seek=300 conv=notrunc 2>/dev/null

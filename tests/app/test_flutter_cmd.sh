@@ -1,6 +1,6 @@
 #!/bin/sh
 # aeroserv flutter: a tiny boundary search on a coarse mesh (2 Mach numbers, 20 %
-# bracket, 3 periods per run), its resumption without repeating a run, a flow breakdown
+# bracket, 3 periods per run), its resumption without repeating a run, a failed run
 # in one case that does not stop the other, bad input; aeroserv linflutter on the
 # textbook section.
 set -eu
@@ -54,13 +54,13 @@ cmp -s "$r" "$work/results1.csv" || fail "resumed results differ"
    --output "$work/a"
 [ "$(awk -F, 'NR>1 {print $1}' "$runs" | sort -u | wc -l)" -eq 2 ] || fail "signature of other inputs"
 
-# a flow breakdown at M = 0.05 (explicit steps far beyond the stable one), M = 0.9 goes on
+# a failed Mach number (M = 0.05: explicit steps far beyond the stable one, refused), M = 0.9 goes on
 rc=0
 "$exe" flutter "$case7" $small --set openloop.scheme=explicit --set openloop.steps_per_period=300 \
    --set openloop.start=freestream --set flutter.machs=0.05,0.9 --set flutter.u_low=0.3 --set flutter.u_high=0.33 \
    --set flutter.periods=3 --no-png --output "$work/d" > "$work/d.txt" 2> "$work/d.err" || rc=$?
 [ $rc -eq 1 ] || { cat "$work/d.err"; fail "breakdown: exit status $rc"; }
-grep -q "M = 0.05: failed at U = 0.3: step .*flow breakdown" "$work/d.err" || { cat "$work/d.err"; fail "breakdown message"; }
+grep -q "M = 0.05: failed at U = 0.3: .*steps_per_period = 300: the time step .* exceeds the explicit stability limit" "$work/d.err" || { cat "$work/d.err"; fail "breakdown message"; }
 awk -F, 'NR==2 {exit !($1==0.05 && $8 ~ /^failed/)} NR==3 {exit !($1==0.9 && $8 ~ /^no flutter in range/ && $7==2)}' \
    "$work/d/flutter_results.csv" || { cat "$work/d/flutter_results.csv"; fail "breakdown results"; }
 

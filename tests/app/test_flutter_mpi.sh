@@ -125,13 +125,13 @@ serial_vs_mpi unst --set flutter.machs=0.6 --set flutter.u_low=2 --set flutter.u
 awk -F, 'NR==2 {ok = $7 == 1 && $8 ~ /^no flutter in range .unstable at u_low/} END {exit !ok}' \
   "$work/unst_m/flutter_results.csv" || { cat "$work/unst_m/flutter_results.csv"; fail "MPI, unstable u_low: table"; }
 
-# a flow breakdown at M = 0.05 (test_flutter_cmd.sh) does not stop M = 0.9 and 0.85
+# a failed run at M = 0.05 (test_flutter_cmd.sh) does not stop M = 0.9 and 0.85
 rc=0
 run_np 2 "$exe" flutter "$case7" $small --set openloop.scheme=explicit --set openloop.steps_per_period=300 \
    --set openloop.start=freestream --set flutter.machs=0.05,0.9,0.85 --set flutter.u_low=0.3 --set flutter.u_high=0.33 \
    --set flutter.periods=3 --no-png --output "$work/d" > "$work/d.txt" 2> "$work/d.err" || rc=$?
 [ $rc -eq 1 ] || { cat "$work/d.err"; fail "MPI breakdown: exit status $rc"; }
-grep -q "M = 0.05: failed at U = 0.3: step .*flow breakdown" "$work/d.err" || { cat "$work/d.err"; fail "MPI breakdown message"; }
+grep -q "M = 0.05: failed at U = 0.3: .*steps_per_period = 300: the time step .* exceeds the explicit stability limit" "$work/d.err" || { cat "$work/d.err"; fail "MPI breakdown message"; }
 awk -F, 'NR==2 {if (!($1==0.05 && $8 ~ /^failed/)) bad=1} NR>2 {if (!($8 ~ /^no flutter in range/ && $7==2)) bad=1}
          END {exit bad || NR != 4}' "$work/d/flutter_results.csv" \
    || { cat "$work/d/flutter_results.csv"; fail "MPI breakdown results"; }

@@ -15,7 +15,7 @@ rc=0
 "$exe" forced "$src/cases/naca0012_pitch_fig5.ini" $small $expl --set motion.k=10 --set motion.cycles=2 \
    --set motion.steps_per_cycle=100 --output "$work/a" > "$work/a.txt" 2> "$work/a.err" || rc=$?
 [ $rc -eq 0 ] || { cat "$work/a.err"; fail "pitch run exit status $rc"; }
-grep -v "gnuplot not found" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+grep -v -e "gnuplot not found" -e "stopped at the inner-iteration cap" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
 for f in forced_history.csv summary.txt steady_history.csv; do [ -s "$work/a/$f" ] || fail "no $f"; done
 for p in 0 90 180 270; do
   [ -s "$work/a/flow_phase_$p.vtu" ] || fail "no flow_phase_$p.vtu"
@@ -67,11 +67,22 @@ ls "$work/c" | grep -q phase && fail "snapshots written with snapshots ="
 
 # dual time stepping (the default scheme) on the Fig. 6 flap case: 32 steps of one cycle
 "$exe" forced "$src/cases/naca64a006_flap_fig6.ini" $small --set motion.cycles=1 --set motion.steps_per_cycle=32 \
-   --set motion.snapshots= --set output.vtu=no --no-png --output "$work/d" > "$work/d.txt"
+   --set motion.snapshots= --set output.vtu=no --no-png --output "$work/d" > "$work/d.txt" 2> "$work/d.err"
 [ "$(wc -l < "$work/d/forced_history.csv")" -eq 33 ] || fail "dual history rows"
-grep -q "scheme         dual time (BDF2)" "$work/d.txt" || fail "dual scheme line"
+grep -q "scheme         dual time (BDF2, LU-SGS)" "$work/d.txt" || fail "dual scheme line"
+# the steps that ended at the inner-iteration cap: counted in the summary, warned when any
+n=$(sed -n 's/.*; \([0-9]*\) of [0-9]* steps stopped at the cap unconverged$/\1/p' "$work/d.txt")
+[ -n "$n" ] || fail "no count of unconverged steps in the summary"
+if [ "$n" -gt 0 ]; then grep -q "$n of .* stopped at the inner-iteration cap" "$work/d.err" || fail "no warning of the $n unconverged steps"
+else grep -q "inner-iteration cap" "$work/d.err" && fail "a warning with no unconverged step"; fi
 awk -F, 'NR>1 && ($6>0.2 || $6<-0.2) {bad=1} END{exit bad}' "$work/d/forced_history.csv" || fail "dual Cl out of bounds"
 
+# explicit steps far above the stability limit: refused, naming the key
+rc=0; "$exe" forced "$src/cases/naca0012_pitch_fig5.ini" $small $expl --set motion.steps_per_cycle=16 --no-png \
+   --output "$work/x" 2> "$work/x.err" || rc=$?
+[ $rc -eq 1 ] || fail "explicit period/16: exit status $rc"
+grep -q "command line: \[motion\] steps_per_cycle = 16: the time step period/16 = .* exceeds the explicit stability limit" "$work/x.err" \
+  || { cat "$work/x.err"; fail "explicit period/16 message"; }
 # bad input
 printf '[flow]\nmach = 6\n' > "$work/bad.ini"
 rc=0; "$exe" forced "$work/bad.ini" --output "$work/bad" 2> "$work/bad.err" || rc=$?

@@ -13,7 +13,12 @@ rc=0
 "$exe" openloop "$src/cases/fig07_naca64a006_2dof.ini" $small $fast --set openloop.periods=2 \
    --output "$work/a" > "$work/a.txt" 2> "$work/a.err" || rc=$?
 [ $rc -eq 0 ] || { cat "$work/a.err"; fail "2-DOF run exit status $rc"; }
-grep -v "gnuplot not found" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+grep -v -e "gnuplot not found" -e "stopped at the inner-iteration cap" "$work/a.err" | grep -q . && { cat "$work/a.err"; fail "output on stderr (progress off a terminal?)"; }
+# the steps that ended at the inner-iteration cap: counted in the summary, warned when any
+n=$(sed -n 's/.*; \([0-9]*\) of [0-9]* steps stopped at the cap unconverged$/\1/p' "$work/a.txt")
+[ -n "$n" ] || fail "no count of unconverged steps in the summary"
+if [ "$n" -gt 0 ]; then grep -q "$n of .* stopped at the inner-iteration cap" "$work/a.err" || fail "no warning of the $n unconverged steps"
+else grep -q "inner-iteration cap" "$work/a.err" && fail "a warning with no unconverged step"; fi
 for f in openloop_history.csv summary.txt steady_history.csv; do [ -s "$work/a/$f" ] || fail "no $f"; done
 if command -v gnuplot >/dev/null; then
   head -c 8 "$work/a/history.png" | od -An -c | grep -q "P   N   G" || fail "history.png is not a PNG"

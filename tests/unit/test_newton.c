@@ -1,0 +1,280 @@
+/* Unit tests of the Newton-Krylov inner solver (lib/flow/newton.c): the assembled
+ * first-order Jacobian against central differences of the residual it linearises, the
+ * block ILU(0) on a manufactured problem, Newton-Krylov steady and dual-time convergence on
+ * a coarse mesh within a fixed number of iterations, agreement with LU-SGS, bad options. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "aeroserv/aeroserv.h"
+#include "aeroserv/flow.h"
+#include "mesh/mesh_internal.h"
+#include "flow/flow_internal.h"
+
+static aeroserv_mesh *gen_mesh(int ns, int nl)
+{
+    aeroserv_airfoil_params ap;
+    aeroserv_airfoil_params_init(&ap);
+    ap.name = "NACA0012";
+    aeroserv_airfoil *af = NULL;
+    assert_int_equal(aeroserv_airfoil_create(&ap, &af), AEROSERV_OK);
+    aeroserv_mesh_gen_params gp;
+    aeroserv_mesh_gen_params_init(&gp);
+    gp.airfoil = af;
+    gp.n_surface = ns;
+    gp.n_layers = nl;
+    aeroserv_mesh *m = NULL;
+    assert_int_equal(aeroserv_mesh_create_generated(&gp, &m), AEROSERV_OK);
+    aeroserv_airfoil_destroy(af);
+    return m;
+}
+
+static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha)
+{
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.mach = mach;
+    fp.alpha_deg = alpha;
+    aeroserv_flow *f = NULL;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_OK);
+    return f;
+}
+
+/* deterministic pseudo-random numbers in [-1, 1] */
+static double rnd(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*s >> 11) / 4503599627370496.0 - 1.0;
+}
+
+/* A non-uniform state: the freestream with smooth and random perturbations. */
+static void perturb(aeroserv_flow *f, uint64_t *s)
+{
+    for (size_t i = 0; i < f->nn; i++) {
+        double bump = 0.05 * sin(3.0 * f->x[i]) * cos(2.0 * f->y[i]);
+        f->w[0][i] *= 1.0 + bump + 0.01 * rnd(s);
+        f->w[1][i] += 0.05 * rnd(s);
+        f->w[2][i] += 0.05 * rnd(s) + bump;
+        f->w[3][i] *= 1.0 + 0.5 * bump + 0.01 * rnd(s);
+    }
+}
+
+/* ---- the assembled first-order Jacobian against central differences ---- */
+static void check_jacobian(int grid_terms)
+{
+    aeroserv_mesh *m = gen_mesh(24, 6);
+    aeroserv_flow *f = make_flow(m, 0.7, 2.0);
+    uint64_t seed = 12345;
+    perturb(f, &seed);
+    const size_t nn = f->nn, n4 = 4 * nn;
+    aeroserv__flow_sys sys = {0.2, 1.5, 2.0, 0.5, grid_terms, grid_terms ? 1.0 / 0.2 : 0.0};
+    if (grid_terms) { /* swept areas of some grid motion */
+        for (size_t k = 0; k < f->ne; k++) f->se[k] = 1e-3 * rnd(&seed) * sqrt(f->enx[k] * f->enx[k] + f->eny[k] * f->eny[k]);
+        for (size_t q = 0; q < f->wall.n; q++) f->wall.sw[q] = 1e-3 * rnd(&seed);
+        for (size_t q = 0; q < f->far.n; q++) f->far.sw[q] = 1e-3 * rnd(&seed);
+    }
+    /* spectral radii, pressure switch of the base state (the frozen coefficients) */
+    aeroserv__flow_eval(f, f->w, &sys);
+    double *x = malloc(n4 * sizeof(double)), *ax = malloc(n4 * sizeof(double));
+    double *rp = malloc(n4 * sizeof(double)), *rm = malloc(n4 * sizeof(double));
+    double *wb[4], *wp[4];
+    for (int c = 0; c < 4; c++) {
+        wb[c] = malloc(nn * sizeof(double));
+        wp[c] = malloc(nn * sizeof(double));
+        memcpy(wb[c], f->w[c], nn * sizeof(double));
+    }
+    for (size_t q = 0; q < n4; q++) x[q] = rnd(&seed) * (q % 4 == 3 ? 1.0 : 0.3);
+    assert_int_equal(aeroserv__flow_nk_assemble_check(f, &sys, x, ax, 0), AEROSERV_OK);
+    const double h = 1e-6;
+    for (int sgn = 0; sgn < 2; sgn++) {
+        for (size_t i = 0; i < nn; i++)
+            for (int c = 0; c < 4; c++) wp[c][i] = wb[c][i] + (sgn ? -h : h) * x[4 * i + c];
+        aeroserv__flow_first_order_residual(f, &sys, wp, wb, sgn ? rm : rp);
+    }
+    double en = 0, an = 0, emax = 0;
+    for (size_t q = 0; q < n4; q++) {
+        double fd = (rp[q] - rm[q]) / (2 * h);
+        en += (fd - ax[q]) * (fd - ax[q]);
+        an += ax[q] * ax[q];
+        if (fabs(fd - ax[q]) > emax) emax = fabs(fd - ax[q]);
+    }
+    double rel = sqrt(en / an);
+    print_message("first-order Jacobian (grid terms %d): |J x - FD| / |J x| = %.3e (largest entry error %.3e)\n",
+                  grid_terms, rel, emax);
+    assert_true(rel <= 1e-6);
+    /* ---- block ILU(0) on the manufactured problem A x = b ---- */
+    /* with a dominant physical-time term (dt small) ILU(0) of A is close to A^-1 */
+    double e1 = 0, xn = 0;
+    for (size_t q = 0; q < n4; q++) xn += x[q] * x[q];
+    aeroserv__flow_sys small = sys;
+    small.dt = 1e-4;
+    assert_int_equal(aeroserv__flow_nk_assemble_check(f, &small, x, ax, 0), AEROSERV_OK);
+    assert_int_equal(aeroserv__flow_nk_assemble_check(f, &small, ax, rp, 1), AEROSERV_OK);
+    e1 = 0;
+    for (size_t q = 0; q < n4; q++) e1 += (rp[q] - x[q]) * (rp[q] - x[q]);
+    print_message("block ILU(0) on A x = b (dt 1e-4): |x - M^-1 b| / |x| = %.3e\n", sqrt(e1 / xn));
+    assert_true(sqrt(e1 / xn) < 1e-3);
+    for (int c = 0; c < 4; c++) {
+        free(wb[c]);
+        free(wp[c]);
+    }
+    free(x);
+    free(ax);
+    free(rp);
+    free(rm);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+static void jacobian_fixed(void **state)
+{
+    (void)state;
+    check_jacobian(0);
+}
+
+static void jacobian_moving(void **state)
+{
+    (void)state;
+    check_jacobian(1);
+}
+
+/* ---- steady convergence: subsonic lifting flow on a coarse mesh ---- */
+static void steady_newton(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh(48, 12);
+    aeroserv_flow *fn = make_flow(m, 0.5, 2.0), *fl = make_flow(m, 0.5, 2.0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.orders = 10;
+    o.scheme = AEROSERV_STEADY_NEWTON;
+    o.max_iter = 80;
+    aeroserv_flow_steady_report rn, rl;
+    assert_int_equal(aeroserv_flow_solve_steady(fn, &o, &rn), AEROSERV_OK);
+    aeroserv_flow_steady_opts_init(&o);
+    o.orders = 10;
+    assert_int_equal(aeroserv_flow_solve_steady(fl, &o, &rl), AEROSERV_OK);
+    aeroserv_flow_loads a, b;
+    aeroserv_flow_get_loads(fn, &a);
+    aeroserv_flow_get_loads(fl, &b);
+    print_message("steady M 0.5 alpha 2: Newton-Krylov %d iterations (%ld GMRES), LU-SGS %d; Cl %.8f / %.8f\n",
+                  rn.iterations, aeroserv_flow_get_krylov_total(fn), rl.iterations, a.cl, b.cl);
+    assert_true(rn.converged && rn.orders >= 10);
+    assert_true(fabs(a.cl - b.cl) < 1e-7 && fabs(a.cm - b.cm) < 1e-7 && fabs(a.cd - b.cd) < 1e-7);
+    aeroserv_flow_destroy(fn);
+    aeroserv_flow_destroy(fl);
+    aeroserv_mesh_destroy(m);
+}
+
+/* ---- dual time: a step of a pitching grid converges within a fixed number of iterations ---- */
+typedef struct pitch {
+    double amp, omega;
+    const double *xi, *yi;
+} pitch;
+
+static aeroserv_status pitch_motion(void *user, int stage, double t, const aeroserv_flow *flow, double *x, double *y)
+{
+    (void)stage;
+    (void)flow;
+    const pitch *p = user;
+    size_t n = ((const aeroserv_flow *)flow)->nn;
+    double a = p->amp * sin(p->omega * t), ca = cos(a), sa = sin(a);
+    for (size_t i = 0; i < n; i++) {
+        double dx = p->xi[i] - 0.25, dy = p->yi[i];
+        x[i] = 0.25 + ca * dx + sa * dy;
+        y[i] = -sa * dx + ca * dy;
+    }
+    return AEROSERV_OK;
+}
+
+static void dual_newton(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh(48, 12);
+    aeroserv_flow *f[2] = {make_flow(m, 0.5, 0.0), make_flow(m, 0.5, 0.0)};
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 8;
+    for (int s = 0; s < 2; s++) assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
+    pitch p = {2.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
+    const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
+    int worst = 0, lusgs_total = 0, nk_total = 0;
+    for (int n = 0; n < 8; n++) {
+        for (int s = 0; s < 2; s++) {
+            aeroserv_flow_dual_opts o;
+            aeroserv_flow_dual_opts_init(&o);
+            o.orders = 5;
+            o.max_inner = 4000;
+            if (s == 0) {
+                o.scheme = AEROSERV_STEADY_NEWTON;
+                o.cfl = 30;
+            }
+            aeroserv_flow_dual_report r;
+            assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r), AEROSERV_OK);
+            if (!r.converged) print_error("step %d, %s: %d iterations, %.2f orders\n", n, s ? "LU-SGS" : "Newton", r.inner, r.orders);
+            assert_true(r.converged);
+            if (s == 0) {
+                nk_total += r.inner;
+                if (r.inner > worst) worst = r.inner;
+            } else {
+                lusgs_total += r.inner;
+            }
+        }
+    }
+    aeroserv_flow_loads a, b;
+    aeroserv_flow_get_loads(f[0], &a);
+    aeroserv_flow_get_loads(f[1], &b);
+    print_message("dual time, 8 steps of a pitching grid to 5 orders: Newton-Krylov %d iterations (at most %d per "
+                  "step), LU-SGS %d; Cl %.7f / %.7f\n",
+                  nk_total, worst, lusgs_total, a.cl, b.cl);
+    assert_true(worst <= 25);
+    /* both solved the same equations to 5 orders */
+    assert_true(fabs(a.cl - b.cl) < 1e-4 && fabs(a.cm - b.cm) < 1e-4);
+    for (int s = 0; s < 2; s++) aeroserv_flow_destroy(f[s]);
+    aeroserv_mesh_destroy(m);
+}
+
+static void bad_options(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh(24, 6);
+    aeroserv_flow *f = make_flow(m, 0.5, 0.0);
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    o.scheme = AEROSERV_STEADY_NEWTON;
+    o.krylov_max = 0;
+    assert_int_equal(aeroserv_flow_step_dual(f, 0.1, NULL, NULL, &o, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_flow_last_error(f), "krylov_max 0"));
+    aeroserv_flow_dual_opts_init(&o);
+    o.scheme = AEROSERV_STEADY_NEWTON;
+    o.krylov_tol = 1.5;
+    assert_int_equal(aeroserv_flow_step_dual(f, 0.1, NULL, NULL, &o, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    o.scheme = 7;
+    o.krylov_tol = 0.1;
+    assert_int_equal(aeroserv_flow_step_dual(f, 0.1, NULL, NULL, &o, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.scheme = AEROSERV_STEADY_NEWTON;
+    so.newton_cfl_max = 1;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_flow_last_error(f), "newton_cfl_max"));
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
+        cmocka_unit_test(dual_newton),    cmocka_unit_test(bad_options),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
