@@ -517,6 +517,9 @@ static int run_at(fl_ctx *x, int k, double u, fl_run *out)
         }
     } else {
         r.unstable = ol_unstable(&run);
+        if (run.unconverged > 0)
+            snprintf(r.msg, sizeof r.msg, "%ld of %ld dual-time steps stopped at the inner-iteration cap", run.unconverged,
+                     r.steps);
     }
     goto done;
 failed:

@@ -544,7 +544,8 @@ static void test_shock_positions(void **state)
 
 /* Threads: the loops follow a partition fixed by the mesh, so 1 and 2 threads (and the
  * build without OpenMP) give the same bits: steady LU-SGS iterations, explicit RK5 steps
- * and dual-time steps on a moving grid, on a mesh of several chunks. */
+ * and dual-time steps (LU-SGS and Newton-Krylov) on a moving grid, on a mesh of several
+ * chunks. */
 static void run_threads(const aeroserv_mesh *m, int threads, double *out, aeroserv_flow_loads *loads)
 {
     aeroserv_flow_params fp;
@@ -571,6 +572,10 @@ static void run_threads(const aeroserv_mesh *m, int threads, double *out, aerose
     aeroserv_flow_dual_opts_init(&o);
     o.max_inner = 6;
     for (int s = 0; s < 3; s++) assert_int_equal(aeroserv_flow_step_dual(f, 20 * dt, move, &mo, &o, NULL), AEROSERV_OK);
+    o.scheme = AEROSERV_STEADY_NEWTON; /* and the Newton-Krylov inner iterations */
+    o.max_inner = 3;
+    for (int s = 0; s < 2; s++) assert_int_equal(aeroserv_flow_step_dual(f, 20 * dt, move, &mo, &o, NULL), AEROSERV_OK);
+    assert_true(aeroserv_flow_get_krylov_total(f) > 0);
     size_t n = m->nn;
     assert_int_equal(aeroserv_flow_get_state(f, out, out + n, out + 2 * n, out + 3 * n, n), AEROSERV_OK);
     assert_int_equal(aeroserv_flow_get_loads(f, loads), AEROSERV_OK);
