@@ -114,7 +114,9 @@ enum aeroserv_steady_scheme {
     AEROSERV_STEADY_RK5 = 1,
     /** Newton-Krylov: GMRES on the full (JST) Jacobian taken matrix-free, preconditioned
      *  by a block ILU(0) of the first-order linearisation, pseudo-time steps with a CFL
-     *  number (docs/theory.md §7.1). @since 0.3 */
+     *  number (docs/theory.md §7.1). A dual-time step whose Newton-Krylov iterations turn
+     *  non-physical at every pseudo-time CFL retry, or meet a singular ILU pivot, is done
+     *  again by LU-SGS. @since 0.3 */
     AEROSERV_STEADY_NEWTON = 2
 };
 

@@ -147,7 +147,9 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     aeroserv_flow_dual_report r = {0, 0, 0, bdf2 ? 2 : 1};
     /* A state that turns non-physical inside the inner iterations (a strong transient met
      * with the large pseudo-time steps) is not the end of the step: the iterations restart
-     * from w^n with the pseudo-time CFL number ten times smaller, up to three times. */
+     * from w^n with the pseudo-time CFL number ten times smaller, up to three times; a
+     * Newton-Krylov step that still fails (or meets a singular ILU pivot) is done again by
+     * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0;
 retry:;
@@ -178,6 +180,14 @@ retry:;
                 }
                 res_prev = res;
                 st = aeroserv__flow_nk_iterate(f, &sys, nk_cfl, &nko, &ns);
+                if (st == AEROSERV_ERR_NOT_CONVERGED) { /* a singular ILU pivot: the step by LU-SGS */
+                    st = AEROSERV_OK;
+                    spent += it;
+                    o.scheme = AEROSERV_STEADY_LUSGS;
+                    cfl_scale = 1.0;
+                    aeroserv__flow_copy_state(f->w, f->w0, nn);
+                    goto retry;
+                }
                 if (st != AEROSERV_OK) goto restore;
                 f->krylov_total += ns.krylov;
             } else {
@@ -221,6 +231,13 @@ retry:;
             if (cfl_scale > 0.002) {
                 spent += it;
                 cfl_scale *= 0.1;
+                aeroserv__flow_copy_state(f->w, f->w0, nn);
+                goto retry;
+            }
+            if (o.scheme == AEROSERV_STEADY_NEWTON) { /* Newton-Krylov failed: the step again by LU-SGS */
+                spent += it;
+                o.scheme = AEROSERV_STEADY_LUSGS;
+                cfl_scale = 1.0;
                 aeroserv__flow_copy_state(f->w, f->w0, nn);
                 goto retry;
             }
