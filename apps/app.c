@@ -296,6 +296,7 @@ static const app_key_map flow_keys[] = {
     {"cfl = ", "flow", "cfl"},
     {"k2 = ", "flow", "k2"},
     {"k4 = ", "flow", "k4"},
+    {"jst_smoothing = ", "flow", "jst_smoothing"},
     {"irs_eps = ", "steady", "irs_eps"},
     {"moment or hinge point", "flow", "moment_x"},
     {"max_iter = ", "steady", "max_iter"},
@@ -315,6 +316,7 @@ aeroserv_flow *app_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh
     fp.gamma = get_real(c, "flow", "gamma");
     fp.k2 = get_real(c, "flow", "k2");
     fp.k4 = get_real(c, "flow", "k4");
+    fp.jst_smoothing = get_real(c, "flow", "jst_smoothing");
     fp.cfl = get_real(c, "flow", "cfl");
     fp.irs_eps = get_real(c, "steady", "irs_eps");
     fp.moment_x = get_real(c, "flow", "moment_x");

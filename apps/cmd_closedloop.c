@@ -123,6 +123,7 @@ static const app_key_map structure_keys[] = {
 static const app_key_map flow_keys[] = {
     {"mach = ", "flow", "mach"},      {"alpha_deg = ", "flow", "alpha"}, {"gamma = ", "flow", "gamma"},
     {"cfl = ", "flow", "cfl"},        {"k2 = ", "flow", "k2"},           {"k4 = ", "flow", "k4"},
+    {"jst_smoothing = ", "flow", "jst_smoothing"},
     {"irs_eps = ", "steady", "irs_eps"},
 };
 
@@ -147,6 +148,7 @@ static aeroserv_flow *create_flow(const aeroserv_case *c, const cl_cfg *g)
     fp.gamma = app_real(c, "flow", "gamma");
     fp.k2 = app_real(c, "flow", "k2");
     fp.k4 = app_real(c, "flow", "k4");
+    fp.jst_smoothing = app_real(c, "flow", "jst_smoothing");
     fp.cfl = app_real(c, "flow", "cfl");
     fp.irs_eps = app_real(c, "steady", "irs_eps");
     fp.moment_x = g->x_ea; /* C_m about the elastic axis, C_h about the hinge of [structure] */

@@ -100,6 +100,7 @@ aeroserv_structure *ol_create_structure(const aeroserv_case *c, const ol_config 
 static const app_key_map flow_keys[] = {
     {"mach = ", "flow", "mach"},       {"alpha_deg = ", "flow", "alpha"}, {"gamma = ", "flow", "gamma"},
     {"cfl = ", "flow", "cfl"},         {"k2 = ", "flow", "k2"},           {"k4 = ", "flow", "k4"},
+    {"jst_smoothing = ", "flow", "jst_smoothing"},
     {"irs_eps = ", "steady", "irs_eps"}, {"moment or hinge point", "structure", "a"},
 };
 
@@ -114,6 +115,7 @@ aeroserv_flow *ol_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh,
     fp.gamma = app_real(c, "flow", "gamma");
     fp.k2 = app_real(c, "flow", "k2");
     fp.k4 = app_real(c, "flow", "k4");
+    fp.jst_smoothing = app_real(c, "flow", "jst_smoothing");
     fp.cfl = app_real(c, "flow", "cfl");
     fp.irs_eps = app_real(c, "steady", "irs_eps");
     fp.moment_x = cfg->x_ea;

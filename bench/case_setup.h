@@ -111,6 +111,7 @@ static inline void cs_flow_params(const aeroserv_case *c, const aeroserv_mesh *m
     fp->gamma = cs_real(c, "flow", "gamma");
     fp->k2 = cs_real(c, "flow", "k2");
     fp->k4 = cs_real(c, "flow", "k4");
+    fp->jst_smoothing = cs_real(c, "flow", "jst_smoothing");
     fp->cfl = cs_real(c, "flow", "cfl");
     fp->irs_eps = cs_real(c, "steady", "irs_eps");
     fp->moment_x = x_ea;

@@ -53,6 +53,13 @@ typedef struct aeroserv_flow_params {
      *  variable OMP_NUM_THREADS is set (then OpenMP's number), n = n threads. The results are the same bit for bit for every value (the loops follow
      *  a partition fixed by the mesh; docs/performance.md). Default 0. @since 0.2 */
     int threads;
+    /** Width w of the smoothed JST switches, 0 <= w <= 1 (default 0: the exact JST). With w > 0
+     *  the edge's max(nu_i, nu_j) becomes a smooth maximum of width w k4/k2 and the cut-off
+     *  max(0, k4 - eps2) a smooth one of width w k4, exact in smooth regions (eps4 = k4 where
+     *  eps2 = 0); the residual is then differentiable at shocks, which Newton-Krylov needs
+     *  there (docs/theory.md §7.1: w = 0.1 measured). It changes the scheme at shocks:
+     *  validate before use. @since 0.3 */
+    double jst_smoothing;
 } aeroserv_flow_params;
 
 /** @brief Integrated loads (coefficients on q_inf c, moments on q_inf c^2). */

@@ -237,6 +237,11 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     memcpy(f->x, m->x, nn * sizeof(double));
     memcpy(f->y, m->y, nn * sizeof(double));
     f->cell_edge = m->cell_edge;
+    if (p->struct_size >= offsetof(aeroserv_flow_params, jst_smoothing) + sizeof(double)) {
+        if (!(isfinite(p->jst_smoothing) && p->jst_smoothing >= 0 && p->jst_smoothing <= 1))
+            FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: jst_smoothing = %g: out of range [0, 1]", p->jst_smoothing);
+        f->jst_smooth = p->jst_smoothing;
+    }
     if (p->struct_size >= offsetof(aeroserv_flow_params, threads) + sizeof(int)) {
         if (p->threads < 0) FAILP(AEROSERV_ERR_OUT_OF_RANGE, "flow: threads = %d: out of range (>= 0)", p->threads);
         f->threads = p->threads;

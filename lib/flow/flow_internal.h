@@ -36,6 +36,7 @@ struct aeroserv_flow {
     size_t nn, ne, nc, nbf;
     /* parameters */
     double mach, alpha, gamma, k2, k4, cfl, irs_eps;
+    double jst_smooth;               /* width of the smoothed JST switches (0 = exact) */
     int irs_sweeps, wall_as_farfield;
     double ref_x, ref_y, hinge_x, hinge_y;
     double winf[AEROSERV__NV], pinf, ainf, uinf, vinf;

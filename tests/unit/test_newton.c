@@ -242,6 +242,64 @@ static void dual_newton(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* ---- transonic: the smoothed JST switches (jst_smoothing) make Newton-Krylov converge ---- */
+static aeroserv_flow *make_flow_w(const aeroserv_mesh *m, double mach, double alpha, double w)
+{
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.mach = mach;
+    fp.alpha_deg = alpha;
+    fp.jst_smoothing = w;
+    aeroserv_flow *f = NULL;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_OK);
+    return f;
+}
+
+static void transonic_smoothed(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh(64, 16);
+    int its[2];
+    aeroserv_flow_loads L[2];
+    for (int s = 0; s < 2; s++) {
+        aeroserv_flow *f = make_flow_w(m, 0.8, 1.25, s ? 0.1 : 0.0);
+        aeroserv_flow_steady_opts o;
+        aeroserv_flow_steady_opts_init(&o);
+        o.scheme = AEROSERV_STEADY_NEWTON;
+        o.orders = 8;
+        o.max_iter = 600;
+        aeroserv_flow_steady_report r;
+        aeroserv_status st = aeroserv_flow_solve_steady(f, &o, &r);
+        its[s] = st == AEROSERV_OK ? r.iterations : -1;
+        aeroserv_flow_get_loads(f, &L[s]);
+        aeroserv_flow_destroy(f);
+    }
+    /* LU-SGS, exact and smoothed: the scheme and not the solver sets the answer */
+    aeroserv_flow_loads Ll[2];
+    int lits[2];
+    for (int s = 0; s < 2; s++) {
+        aeroserv_flow *fl = make_flow_w(m, 0.8, 1.25, s ? 0.1 : 0.0);
+        aeroserv_flow_steady_opts o;
+        aeroserv_flow_steady_opts_init(&o);
+        o.orders = 8;
+        aeroserv_flow_steady_report r;
+        assert_int_equal(aeroserv_flow_solve_steady(fl, &o, &r), AEROSERV_OK);
+        lits[s] = r.iterations;
+        aeroserv_flow_get_loads(fl, &Ll[s]);
+        aeroserv_flow_destroy(fl);
+    }
+    print_message("steady M 0.8 alpha 1.25, 64 x 16, 8 orders: Newton-Krylov %s exact JST, %d iterations smoothed "
+                  "(w 0.1); LU-SGS %d / %d; Cl exact %.5f, smoothed %.5f (Newton) %.5f (LU-SGS)\n",
+                  its[0] < 0 ? "not converged in 600 iterations" : "converged", its[1], lits[0], lits[1], Ll[0].cl,
+                  L[1].cl, Ll[1].cl);
+    assert_true(its[1] > 0 && its[1] <= 150);
+    assert_true(fabs(L[1].cl - Ll[1].cl) < 1e-6 && fabs(L[1].cm - Ll[1].cm) < 1e-6);
+    /* a small change of the scheme at the shocks (docs/theory.md §7.1) */
+    assert_true(fabs(Ll[1].cl - Ll[0].cl) < 0.01 * fabs(Ll[0].cl));
+    aeroserv_mesh_destroy(m);
+}
+
 static void bad_options(void **state)
 {
     (void)state;
@@ -274,7 +332,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
-        cmocka_unit_test(dual_newton),    cmocka_unit_test(bad_options),
+        cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
