@@ -36,16 +36,22 @@ static aeroserv_mesh *gen_mesh(int ns, int nl)
     return m;
 }
 
-static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha)
+static aeroserv_flow *make_flow_w(const aeroserv_mesh *m, double mach, double alpha, double w)
 {
     aeroserv_flow_params fp;
     aeroserv_flow_params_init(&fp);
     fp.mesh = m;
     fp.mach = mach;
     fp.alpha_deg = alpha;
+    fp.jst_smoothing = w;
     aeroserv_flow *f = NULL;
     assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_OK);
     return f;
+}
+
+static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha)
+{
+    return make_flow_w(m, mach, alpha, 0.0);
 }
 
 /* deterministic pseudo-random numbers in [-1, 1] */
@@ -243,19 +249,6 @@ static void dual_newton(void **state)
 }
 
 /* ---- transonic: the smoothed JST switches (jst_smoothing) make Newton-Krylov converge ---- */
-static aeroserv_flow *make_flow_w(const aeroserv_mesh *m, double mach, double alpha, double w)
-{
-    aeroserv_flow_params fp;
-    aeroserv_flow_params_init(&fp);
-    fp.mesh = m;
-    fp.mach = mach;
-    fp.alpha_deg = alpha;
-    fp.jst_smoothing = w;
-    aeroserv_flow *f = NULL;
-    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_OK);
-    return f;
-}
-
 static void transonic_smoothed(void **state)
 {
     (void)state;
