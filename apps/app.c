@@ -416,3 +416,14 @@ void app_structure_params(const aeroserv_case *c, double mach, aeroserv_structur
     sp->u_reduced = app_real(c, "structure", "u_reduced");
     sp->mach = mach;
 }
+
+void app_appendf(char *buf, size_t cap, size_t *len, const char *fmt, ...)
+{
+    if (*len + 1 >= cap) return;
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *len, cap - *len, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    *len = *len + (size_t)n < cap ? *len + (size_t)n : cap - 1;
+}

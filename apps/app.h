@@ -29,6 +29,15 @@ void app_error(const char *fmt, ...)
 #endif
     ;
 
+/* Append printf-style text at buf + *len (buffer of cap bytes, cap > 0): the text is cut
+ * at the end of the buffer and *len never passes cap - 1, so that repeated appends cannot
+ * wrap around (a summary longer than its buffer is truncated, not overrun). */
+void app_appendf(char *buf, size_t cap, size_t *len, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
 /* Load the case file (or defaults) and apply --set and --output. NULL on error (reported). */
 aeroserv_case *app_load_case(const app_options *o);
 

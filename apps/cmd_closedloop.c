@@ -690,7 +690,7 @@ int cmd_closedloop(const app_options *o)
         }
     char sum[8192];
     size_t len = 0;
-#define ADD(...) len += (size_t)snprintf(sum + len, sizeof sum - len, __VA_ARGS__)
+#define ADD(...) app_appendf(sum, sizeof sum, &len, __VA_ARGS__)
     ADD("aeroserv closedloop: %s\n", name);
     ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
     ADD("  flight         M %g, U %g, mu %g, omega_alpha %.6g (flow time), pitch period %.6g\n", g.mach,

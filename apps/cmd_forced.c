@@ -427,7 +427,7 @@ int cmd_forced(const app_options *o)
         goto out;
     }
     size_t len = 0;
-#define ADD(...) len += (size_t)snprintf(sum + len, cap - len, __VA_ARGS__)
+#define ADD(...) app_appendf(sum, cap, &len, __VA_ARGS__)
     ADD("aeroserv forced: %s\n", name);
     ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
     ADD("  Mach           %g (freestream alpha %g deg)\n", M, app_real(c, "flow", "alpha"));

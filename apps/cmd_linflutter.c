@@ -49,7 +49,7 @@ int cmd_linflutter(const app_options *o)
     int found[2] = {0, 0};
     size_t len = 0;
     const char *name = app_string(c, "case", "name");
-#define ADD(...) len += (size_t)snprintf(text + len, sizeof text - len, __VA_ARGS__)
+#define ADD(...) app_appendf(text, sizeof text, &len, __VA_ARGS__)
     ADD("aeroserv linflutter: %s (Theodorsen's incompressible theory, exact C(k))\n", name);
     ADD("  section        %d DOF: a %g, x_alpha %g, r_alpha^2 %g, omega_h/omega_alpha %g, mu %g\n", s.n_dof, s.a,
         s.x_alpha, s.r_alpha2, s.omega_h_over_alpha, s.mu);

@@ -657,7 +657,7 @@ int cmd_openloop(const app_options *o)
         app_error("out of memory");
         goto out;
     }
-#define ADD(...) len += (size_t)snprintf(sum + len, cap - len, __VA_ARGS__)
+#define ADD(...) app_appendf(sum, cap, &len, __VA_ARGS__)
     const aeroserv_structure_params *sp = &cfg.sp;
     ADD("aeroserv openloop: %s\n", name);
     ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
