@@ -12,6 +12,7 @@
  * Everything here runs in a fixed order on one thread except the residual evaluations,
  * whose results do not depend on the thread count, so the iterations are bit-identical for
  * any number of threads. */
+#include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -342,12 +343,7 @@ static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
     }
 }
 
-static double dot(const double *a, const double *b, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++) s += a[i] * b[i];
-    return s;
-}
+static double dot(const double *a, const double *b, size_t n) { return cblas_ddot((blasint)n, a, 1, b, 1); }
 
 /* out = J z: the finite-difference directional derivative of R* at f->w (base residual
  * k->rb) plus the pseudo-time diagonal. */
@@ -402,7 +398,7 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         st->update_scale = 0;
         return AEROSERV_OK;
     }
-    for (size_t q = 0; q < n4; q++) V[q] /= beta;
+    cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
     memset(k->g, 0, (size_t)(m + 1) * sizeof(double));
     k->g[0] = beta;
     int j = 0;
@@ -415,13 +411,11 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         for (int i = 0; i <= j; i++) { /* modified Gram-Schmidt */
             double hij = dot(vn, V + (size_t)i * n4, n4);
             H[(size_t)i * (size_t)m + (size_t)j] = hij;
-            const double *vi = V + (size_t)i * n4;
-            for (size_t q = 0; q < n4; q++) vn[q] -= hij * vi[q];
+            cblas_daxpy((blasint)n4, -hij, V + (size_t)i * n4, 1, vn, 1);
         }
         double hn = sqrt(dot(vn, vn, n4));
         H[(size_t)(j + 1) * (size_t)m + (size_t)j] = hn;
-        if (hn > 0)
-            for (size_t q = 0; q < n4; q++) vn[q] /= hn;
+        if (hn > 0) cblas_dscal((blasint)n4, 1.0 / hn, vn, 1);
         for (int i = 0; i < j; i++) { /* earlier rotations */
             double a = H[(size_t)i * (size_t)m + (size_t)j], b = H[(size_t)(i + 1) * (size_t)m + (size_t)j];
             H[(size_t)i * (size_t)m + (size_t)j] = k->cs[i] * a + k->sn[i] * b;
@@ -447,11 +441,8 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         for (int q = i + 1; q < j; q++) t -= H[(size_t)i * (size_t)m + (size_t)q] * k->y[q];
         k->y[i] = t / H[(size_t)i * (size_t)m + (size_t)i];
     }
-    memset(k->r0, 0, n4 * sizeof(double));
-    for (int i = 0; i < j; i++) {
-        const double *vi = V + (size_t)i * n4;
-        for (size_t q = 0; q < n4; q++) k->r0[q] += k->y[i] * vi[q];
-    }
+    /* V y: the basis is column major, n4 x j */
+    cblas_dgemv(CblasColMajor, CblasNoTrans, (blasint)n4, j, 1.0, V, (blasint)n4, k->y, 1, 0.0, k->r0, 1);
     for (size_t q = 0; q < n4; q++) k->r0[q] *= f->vol[q / NB];
     ilu_solve(k, k->r0, k->z); /* dW = M^-1 V y */
     /* limit the update so that no density or pressure falls by more than 20 % */
