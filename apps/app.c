@@ -243,6 +243,11 @@ const char *app_string(const aeroserv_case *c, const char *section, const char *
     return get_str(c, section, key);
 }
 
+int app_dual_scheme(const aeroserv_case *c, const char *section)
+{
+    return strcmp(get_str(c, section, "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON : AEROSERV_STEADY_LUSGS;
+}
+
 /* Shortest text that reads back as v. */
 static void format_real(double v, char *buf, size_t size)
 {

@@ -85,6 +85,9 @@ void app_report_flow_error(const aeroserv_case *c, const aeroserv_flow *flow, ae
 double app_real(const aeroserv_case *c, const char *section, const char *key);
 long app_int(const aeroserv_case *c, const char *section, const char *key);
 const char *app_string(const aeroserv_case *c, const char *section, const char *key);
+/* The dual-time inner scheme of a section's dual_scheme key: AEROSERV_STEADY_NEWTON or
+ * AEROSERV_STEADY_LUSGS. */
+int app_dual_scheme(const aeroserv_case *c, const char *section);
 
 /* Converge the flow with the [steady] options, with a progress line (prefix before it);
  * steady_history.csv goes to history_dir unless NULL. Returns the solver's status,

@@ -356,6 +356,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     }
     const long total = g->samples * g->nps;
     const double t_run = progress_now();
+    const long unconverged0 = r->unconverged; /* those of the run before a restart */
     rc = 0;
     for (long i = step0; i < total; i++) {
         s = aeroserv_adaptive_step(ad);
@@ -368,7 +369,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
         aeroserv_coupled_report rep;
         aeroserv_coupled_get_report(cpl, &rep);
         r->inner_total += rep.inner;
-        if (g->dual && rep.inner_orders < g->orders) r->unconverged++;
+        r->unconverged = unconverged0 + aeroserv_coupled_get_unconverged(cpl);
         if (ck->write && g->checkpoint_every > 0 && ((i + 1) % g->checkpoint_every == 0 || i + 1 == total)) {
             blob_put(blob, r->inner_total, r->unconverged);
             s = aeroserv_adaptive_checkpoint_write(ad, ck->write, blob, sizeof blob);
@@ -571,8 +572,7 @@ int cmd_closedloop(const app_options *o)
     g.dual = strcmp(app_string(c, "control", "scheme"), "dual") == 0;
     g.max_inner = (int)app_int(c, "control", "dual_max_inner");
     g.orders = app_real(c, "control", "dual_orders");
-    g.dual_scheme = strcmp(app_string(c, "control", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
-                                                                                    : AEROSERV_STEADY_LUSGS;
+    g.dual_scheme = app_dual_scheme(c, "control");
     g.dual_cfl = app_real(c, "control", "dual_cfl");
     aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
     {

@@ -348,8 +348,7 @@ int cmd_forced(const app_options *o)
     aeroserv_flow_dual_opts_init(&dopt);
     dopt.max_inner = (int)app_int(c, "motion", "dual_max_inner");
     dopt.orders = app_real(c, "motion", "dual_orders");
-    dopt.scheme = strcmp(app_string(c, "motion", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
-                                                                               : AEROSERV_STEADY_LUSGS;
+    dopt.scheme = app_dual_scheme(c, "motion");
     dopt.cfl = app_real(c, "motion", "dual_cfl");
     aeroserv_flow_dual_report drep;
     memset(&drep, 0, sizeof drep);

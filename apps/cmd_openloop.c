@@ -38,8 +38,7 @@ int ol_config_read(const aeroserv_case *c, ol_config *cfg)
     cfg->periods = app_real(c, "openloop", "periods");
     cfg->max_inner = (int)app_int(c, "openloop", "dual_max_inner");
     cfg->orders = app_real(c, "openloop", "dual_orders");
-    cfg->dual_scheme = strcmp(app_string(c, "openloop", "dual_scheme"), "newton") == 0 ? AEROSERV_STEADY_NEWTON
-                                                                                       : AEROSERV_STEADY_LUSGS;
+    cfg->dual_scheme = app_dual_scheme(c, "openloop");
     cfg->dual_cfl = app_real(c, "openloop", "dual_cfl");
     cfg->q0[0] = app_real(c, "openloop", "h0");
     cfg->q0[1] = app_real(c, "openloop", "alpha0") * DEG;
@@ -410,6 +409,7 @@ int ol_run_exec(ol_run *r)
     if (r->on_step && r->on_step(r->user, r, r->step0)) r->stopped = 1;
 
     const double t0 = progress_now();
+    const long unconverged0 = r->unconverged; /* those of the run before a restart */
     aeroserv_coupled_report rep;
     for (long s = r->step0 + 1; s <= r->total && !r->stopped; s++) {
         st = aeroserv_coupled_step(r->cpl);
@@ -424,7 +424,7 @@ int ol_run_exec(ol_run *r)
         aeroserv_coupled_get_report(r->cpl, &rep);
         r->inner_last = rep.inner;
         r->inner_total += rep.inner;
-        if (cfg->dual && rep.inner_orders < cfg->orders) r->unconverged++;
+        r->unconverged = unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
         record_row(r, s);
         if (r->checkpoint_path && r->checkpoint_every > 0 && (s % r->checkpoint_every == 0 || s == r->total) &&
             write_checkpoint(r, s) != 0) {

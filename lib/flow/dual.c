@@ -152,6 +152,12 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0;
+    if (0) {
+    by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
+        o.scheme = AEROSERV_STEADY_LUSGS;
+        cfl_scale = 1.0;
+        aeroserv__flow_copy_state(f->w, f->w0, nn);
+    }
 retry:;
     double res0 = 0, res_prev = 0, nk_cfl = o.cfl;
     for (int it = 1; it <= o.max_inner; it++) {
@@ -180,13 +186,10 @@ retry:;
                 }
                 res_prev = res;
                 st = aeroserv__flow_nk_iterate(f, &sys, nk_cfl, &nko, &ns);
-                if (st == AEROSERV_ERR_NOT_CONVERGED) { /* a singular ILU pivot: the step by LU-SGS */
+                if (st == AEROSERV_ERR_NOT_CONVERGED) { /* a singular ILU pivot */
                     st = AEROSERV_OK;
                     spent += it;
-                    o.scheme = AEROSERV_STEADY_LUSGS;
-                    cfl_scale = 1.0;
-                    aeroserv__flow_copy_state(f->w, f->w0, nn);
-                    goto retry;
+                    goto by_lusgs;
                 }
                 if (st != AEROSERV_OK) goto restore;
                 f->krylov_total += ns.krylov;
@@ -234,12 +237,9 @@ retry:;
                 aeroserv__flow_copy_state(f->w, f->w0, nn);
                 goto retry;
             }
-            if (o.scheme == AEROSERV_STEADY_NEWTON) { /* Newton-Krylov failed: the step again by LU-SGS */
+            if (o.scheme == AEROSERV_STEADY_NEWTON) {
                 spent += it;
-                o.scheme = AEROSERV_STEADY_LUSGS;
-                cfl_scale = 1.0;
-                aeroserv__flow_copy_state(f->w, f->w0, nn);
-                goto retry;
+                goto by_lusgs;
             }
             st = aeroserv__flow_breakdown(f, bad, f->w);
             goto restore;

@@ -425,13 +425,11 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     }
     double cfl = o.cfl_start, nk_fac = 1.0;
     int retries = 0;
-    const aeroserv__flow_sys nsys = {0, 0, 0, 0, 0, 0.0};
+    const aeroserv__flow_sys steady_sys = {0, 0, 0, 0, 0, 0.0};
     for (int it = 1; it <= o.max_iter; it++) {
         aeroserv__flow_copy_state(f->w0, f->w, f->nn);
         if (implicit) {
-            aeroserv__flow_primitives(f, f->w);
-            aeroserv__flow_dissipation(f, f->w, 0.0);
-            aeroserv__flow_residual(f, f->w, 0.0);
+            aeroserv__flow_eval(f, f->w, &steady_sys);
             double res = aeroserv__flow_rms_density(f);
             if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
             double applied = 1.0;
@@ -442,7 +440,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
                 aeroserv__nk_stats ns;
                 cfl = nk_fac * o.cfl_start * r.residual0 / (res > 0 ? res : 1e-300);
                 if (cfl > o.newton_cfl_max) cfl = o.newton_cfl_max;
-                aeroserv_status ks = aeroserv__flow_nk_iterate(f, &nsys, cfl, &nko, &ns);
+                aeroserv_status ks = aeroserv__flow_nk_iterate(f, &steady_sys, cfl, &nko, &ns);
                 if (ks != AEROSERV_OK) {
                     if (rep) *rep = r;
                     return ks;

@@ -2,6 +2,8 @@
 #ifndef AEROSERV_FLOW_INTERNAL_H
 #define AEROSERV_FLOW_INTERNAL_H
 
+#include <math.h>
+
 #include "aeroserv/flow.h"
 #include "aeroserv/mesh.h"
 #include "../common/common_internal.h"
@@ -94,6 +96,30 @@ struct aeroserv_flow {
     struct aeroserv__nk *nk;
     long krylov_total;               /* GMRES iterations since create */
 };
+
+/* The JST coefficients of an edge from its nodes' switches ni, nj (docs/theory.md §7, §7.1):
+ * eps2 = k2 max(ni, nj), eps4 = max(0, k4 - eps2), or with w > 0 the smoothed max and
+ * cut-off; e4off = aeroserv__jst_e4_offset(k4, w) keeps eps4 = k4 where eps2 = 0. */
+static inline double aeroserv__jst_e4_offset(double k4, double w)
+{
+    return 0.5 * (sqrt(k4 * k4 + w * w * k4 * k4) - k4);
+}
+static inline void aeroserv__jst_coeffs(double k2, double k4, double w, double e4off, double ni, double nj, double *e2,
+                                        double *e4)
+{
+    double nu, c4;
+    if (w > 0) {
+        double dd = ni - nj, dn = w * k4 / k2, d4 = w * k4;
+        nu = 0.5 * (ni + nj) + 0.5 * (sqrt(dd * dd + dn * dn) - dn);
+        double x = k4 - k2 * nu;
+        c4 = 0.5 * (x + sqrt(x * x + d4 * d4)) - e4off;
+    } else {
+        nu = ni > nj ? ni : nj;
+        c4 = k4 - k2 * nu;
+    }
+    *e2 = k2 * nu;
+    *e4 = c4 > 0 ? c4 : 0.0;
+}
 
 /* residual.c */
 void aeroserv__flow_primitives(aeroserv_flow *f, double *const w[AEROSERV__NV]);

@@ -35,6 +35,7 @@ struct aeroserv__nk {
     double *h, *g, *cs, *sn, *y;
     double *ws[AEROSERV__NV]; /* perturbed state (structure of arrays) */
     double *ptd;            /* per node: V / dtau of the pseudo time */
+    double w_rms;           /* RMS of the base state (finite-difference step) */
 };
 
 void aeroserv__flow_nk_free(aeroserv_flow *f)
@@ -164,9 +165,8 @@ static void flux_jacobian(double g1, double r, double mx, double my, double e, d
 static double edge_dissipation(const aeroserv_flow *f, size_t e)
 {
     int i = f->edge[2 * e], j = f->edge[2 * e + 1];
-    double nu = f->snum[i] > f->snum[j] ? f->snum[i] : f->snum[j];
-    double e2 = f->k2 * nu, e4 = f->k4 - e2;
-    if (e4 < 0) e4 = 0;
+    double e2, e4; /* the exact switches, also for a smoothed residual */
+    aeroserv__jst_coeffs(f->k2, f->k4, 0.0, 0.0, f->snum[i], f->snum[j], &e2, &e4);
     int n = f->nnb[i] > f->nnb[j] ? f->nnb[i] : f->nnb[j];
     return (e2 + e4 * (double)(n + 1)) * f->lame[e];
 }
@@ -356,9 +356,7 @@ static void jac_vec(aeroserv_flow *f, const aeroserv__flow_sys *sys, const doubl
         memset(out, 0, NB * nn * sizeof(double));
         return;
     }
-    double wn = 0;
-    for (int c = 0; c < AEROSERV__NV; c++) wn += dot(f->w[c], f->w[c], nn);
-    double eps = 1e-7 * (1.0 + sqrt(wn / (double)nn)) / (zn / sqrt((double)nn));
+    double eps = 1e-7 * (1.0 + k->w_rms) / (zn / sqrt((double)nn));
     for (size_t i = 0; i < nn; i++)
         for (int c = 0; c < AEROSERV__NV; c++) k->ws[c][i] = f->w[c][i] + eps * z[NB * i + c];
     aeroserv__flow_eval(f, k->ws, sys);
@@ -377,6 +375,9 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
     aeroserv__nk *k = f->nk;
     const size_t nn = f->nn, n4 = NB * nn;
     /* f->res, f->lame, f->lam hold Rs(w) and its spectral radii */
+    double wn = 0;
+    for (int c = 0; c < AEROSERV__NV; c++) wn += dot(f->w[c], f->w[c], nn);
+    k->w_rms = sqrt(wn / (double)nn);
     for (size_t i = 0; i < nn; i++) {
         k->ptd[i] = f->lam[i] / cfl;
         for (int c = 0; c < AEROSERV__NV; c++) k->rb[NB * i + c] = f->res[c][i];

@@ -37,7 +37,7 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
     const double *w0 = w[0], *w1 = w[1], *w2 = w[2], *w3 = w[3];
     double *h = f->tmp[3]; /* rho H per node (scratch) */
     const double k2 = f->k2, k4 = f->k4, sw = k2 > 0 ? f->jst_smooth : 0.0;
-    const double e4off = 0.5 * (sqrt(k4 * k4 + sw * sw * k4 * k4) - k4); /* eps4(eps2 = 0) = k4 */
+    const double e4off = aeroserv__jst_e4_offset(k4, sw);
     double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
     double *lame = f->lame;
     const aeroserv__sched *es = &f->esched;
@@ -79,20 +79,8 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
                 lam[i] += lm;
                 lam[j] += lm;
                 lame[k] = lm;
-                double nu, e2, e4;
-                if (sw > 0) { /* smoothed switches (docs/theory.md §7.1) */
-                    double dd = sn[i] - sn[j], dn = sw * k4 / k2;
-                    nu = 0.5 * (sn[i] + sn[j]) + 0.5 * (sqrt(dd * dd + dn * dn) - dn);
-                    e2 = k2 * nu;
-                    double x = k4 - e2, d4 = sw * k4;
-                    e4 = 0.5 * (x + sqrt(x * x + d4 * d4)) - e4off;
-                    if (e4 < 0) e4 = 0;
-                } else {
-                    nu = sn[i] > sn[j] ? sn[i] : sn[j];
-                    e2 = k2 * nu;
-                    e4 = k4 - e2;
-                    if (e4 < 0) e4 = 0;
-                }
+                double e2, e4;
+                aeroserv__jst_coeffs(k2, k4, sw, e4off, sn[i], sn[j], &e2, &e4);
                 e2 *= lm;
                 e4 *= lm;
                 double d0 = e2 * (w0[j] - w0[i]) - e4 * (l0[j] - l0[i]);

@@ -1,6 +1,6 @@
 #!/bin/sh
 # run_fuzz.sh TARGET CORPUS WORKDIR SECONDS: run a libFuzzer target on a copy of its
-# corpus (the source tree and ../shared stay untouched); any crash fails the test.
+# corpus (the source tree stays untouched); any crash fails the test.
 set -eu
 target=$1 corpus=$2 work=$3 secs=$4
 rm -rf "$work"

@@ -16,26 +16,9 @@
 #include "aeroserv/deform.h"
 #include "mesh/mesh_internal.h"
 #include "flow/flow_internal.h"
+#include "mesh_rig.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
-
-static aeroserv_mesh *gen_mesh(const char *name, int ns, int nl)
-{
-    aeroserv_airfoil_params ap;
-    aeroserv_airfoil_params_init(&ap);
-    ap.name = name;
-    aeroserv_airfoil *af = NULL;
-    assert_int_equal(aeroserv_airfoil_create(&ap, &af), AEROSERV_OK);
-    aeroserv_mesh_gen_params gp;
-    aeroserv_mesh_gen_params_init(&gp);
-    gp.airfoil = af;
-    if (ns) gp.n_surface = ns;
-    if (nl) gp.n_layers = nl;
-    aeroserv_mesh *m = NULL;
-    assert_int_equal(aeroserv_mesh_create_generated(&gp, &m), AEROSERV_OK);
-    aeroserv_airfoil_destroy(af);
-    return m;
-}
 
 static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha, int wall_as_far)
 {

@@ -17,24 +17,7 @@
 #include "aeroserv/flow.h"
 #include "mesh/mesh_internal.h"
 #include "flow/flow_internal.h"
-
-static aeroserv_mesh *gen_mesh(int ns, int nl)
-{
-    aeroserv_airfoil_params ap;
-    aeroserv_airfoil_params_init(&ap);
-    ap.name = "NACA0012";
-    aeroserv_airfoil *af = NULL;
-    assert_int_equal(aeroserv_airfoil_create(&ap, &af), AEROSERV_OK);
-    aeroserv_mesh_gen_params gp;
-    aeroserv_mesh_gen_params_init(&gp);
-    gp.airfoil = af;
-    gp.n_surface = ns;
-    gp.n_layers = nl;
-    aeroserv_mesh *m = NULL;
-    assert_int_equal(aeroserv_mesh_create_generated(&gp, &m), AEROSERV_OK);
-    aeroserv_airfoil_destroy(af);
-    return m;
-}
+#include "mesh_rig.h"
 
 static aeroserv_flow *make_flow_w(const aeroserv_mesh *m, double mach, double alpha, double w)
 {
@@ -76,7 +59,7 @@ static void perturb(aeroserv_flow *f, uint64_t *s)
 /* ---- the assembled first-order Jacobian against central differences ---- */
 static void check_jacobian(int grid_terms)
 {
-    aeroserv_mesh *m = gen_mesh(24, 6);
+    aeroserv_mesh *m = gen_mesh("NACA0012", 24, 6);
     aeroserv_flow *f = make_flow(m, 0.7, 2.0);
     uint64_t seed = 12345;
     perturb(f, &seed);
@@ -152,31 +135,39 @@ static void jacobian_moving(void **state)
     check_jacobian(1);
 }
 
+/* A steady solve from the freestream by one scheme (max_iter 0: the default): its status,
+ * report, loads and GMRES iterations. */
+static aeroserv_status solve_steady(const aeroserv_mesh *m, double mach, double alpha, double w, int scheme,
+                                    double orders, int max_iter, aeroserv_flow_steady_report *r,
+                                    aeroserv_flow_loads *L, long *krylov)
+{
+    aeroserv_flow *f = make_flow_w(m, mach, alpha, w);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.scheme = scheme;
+    o.orders = orders;
+    if (max_iter > 0) o.max_iter = max_iter;
+    aeroserv_status st = aeroserv_flow_solve_steady(f, &o, r);
+    aeroserv_flow_get_loads(f, L);
+    if (krylov) *krylov = aeroserv_flow_get_krylov_total(f);
+    aeroserv_flow_destroy(f);
+    return st;
+}
+
 /* ---- steady convergence: subsonic lifting flow on a coarse mesh ---- */
 static void steady_newton(void **state)
 {
     (void)state;
-    aeroserv_mesh *m = gen_mesh(48, 12);
-    aeroserv_flow *fn = make_flow(m, 0.5, 2.0), *fl = make_flow(m, 0.5, 2.0);
-    aeroserv_flow_steady_opts o;
-    aeroserv_flow_steady_opts_init(&o);
-    o.orders = 10;
-    o.scheme = AEROSERV_STEADY_NEWTON;
-    o.max_iter = 80;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
     aeroserv_flow_steady_report rn, rl;
-    assert_int_equal(aeroserv_flow_solve_steady(fn, &o, &rn), AEROSERV_OK);
-    aeroserv_flow_steady_opts_init(&o);
-    o.orders = 10;
-    assert_int_equal(aeroserv_flow_solve_steady(fl, &o, &rl), AEROSERV_OK);
     aeroserv_flow_loads a, b;
-    aeroserv_flow_get_loads(fn, &a);
-    aeroserv_flow_get_loads(fl, &b);
+    long kry = 0;
+    assert_int_equal(solve_steady(m, 0.5, 2.0, 0.0, AEROSERV_STEADY_NEWTON, 10, 80, &rn, &a, &kry), AEROSERV_OK);
+    assert_int_equal(solve_steady(m, 0.5, 2.0, 0.0, AEROSERV_STEADY_LUSGS, 10, 0, &rl, &b, NULL), AEROSERV_OK);
     print_message("steady M 0.5 alpha 2: Newton-Krylov %d iterations (%ld GMRES), LU-SGS %d; Cl %.8f / %.8f\n",
-                  rn.iterations, aeroserv_flow_get_krylov_total(fn), rl.iterations, a.cl, b.cl);
+                  rn.iterations, kry, rl.iterations, a.cl, b.cl);
     assert_true(rn.converged && rn.orders >= 10);
     assert_true(fabs(a.cl - b.cl) < 1e-7 && fabs(a.cm - b.cm) < 1e-7 && fabs(a.cd - b.cd) < 1e-7);
-    aeroserv_flow_destroy(fn);
-    aeroserv_flow_destroy(fl);
     aeroserv_mesh_destroy(m);
 }
 
@@ -204,7 +195,7 @@ static aeroserv_status pitch_motion(void *user, int stage, double t, const aeros
 static void dual_newton(void **state)
 {
     (void)state;
-    aeroserv_mesh *m = gen_mesh(48, 12);
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
     aeroserv_flow *f[2] = {make_flow(m, 0.5, 0.0), make_flow(m, 0.5, 0.0)};
     aeroserv_flow_steady_opts so;
     aeroserv_flow_steady_opts_init(&so);
@@ -252,35 +243,17 @@ static void dual_newton(void **state)
 static void transonic_smoothed(void **state)
 {
     (void)state;
-    aeroserv_mesh *m = gen_mesh(64, 16);
-    int its[2];
-    aeroserv_flow_loads L[2];
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    int its[2], lits[2];
+    aeroserv_flow_loads L[2], Ll[2];
     for (int s = 0; s < 2; s++) {
-        aeroserv_flow *f = make_flow_w(m, 0.8, 1.25, s ? 0.1 : 0.0);
-        aeroserv_flow_steady_opts o;
-        aeroserv_flow_steady_opts_init(&o);
-        o.scheme = AEROSERV_STEADY_NEWTON;
-        o.orders = 8;
-        o.max_iter = 600;
         aeroserv_flow_steady_report r;
-        aeroserv_status st = aeroserv_flow_solve_steady(f, &o, &r);
+        const double w = s ? 0.1 : 0.0;
+        aeroserv_status st = solve_steady(m, 0.8, 1.25, w, AEROSERV_STEADY_NEWTON, 8, 600, &r, &L[s], NULL);
         its[s] = st == AEROSERV_OK ? r.iterations : -1;
-        aeroserv_flow_get_loads(f, &L[s]);
-        aeroserv_flow_destroy(f);
-    }
-    /* LU-SGS, exact and smoothed: the scheme and not the solver sets the answer */
-    aeroserv_flow_loads Ll[2];
-    int lits[2];
-    for (int s = 0; s < 2; s++) {
-        aeroserv_flow *fl = make_flow_w(m, 0.8, 1.25, s ? 0.1 : 0.0);
-        aeroserv_flow_steady_opts o;
-        aeroserv_flow_steady_opts_init(&o);
-        o.orders = 8;
-        aeroserv_flow_steady_report r;
-        assert_int_equal(aeroserv_flow_solve_steady(fl, &o, &r), AEROSERV_OK);
+        /* LU-SGS, exact and smoothed: the scheme and not the solver sets the answer */
+        assert_int_equal(solve_steady(m, 0.8, 1.25, w, AEROSERV_STEADY_LUSGS, 8, 0, &r, &Ll[s], NULL), AEROSERV_OK);
         lits[s] = r.iterations;
-        aeroserv_flow_get_loads(fl, &Ll[s]);
-        aeroserv_flow_destroy(fl);
     }
     print_message("steady M 0.8 alpha 1.25, 64 x 16, 8 orders: Newton-Krylov %s exact JST, %d iterations smoothed "
                   "(w 0.1); LU-SGS %d / %d; Cl exact %.5f, smoothed %.5f (Newton) %.5f (LU-SGS)\n",
@@ -296,7 +269,7 @@ static void transonic_smoothed(void **state)
 static void bad_options(void **state)
 {
     (void)state;
-    aeroserv_mesh *m = gen_mesh(24, 6);
+    aeroserv_mesh *m = gen_mesh("NACA0012", 24, 6);
     aeroserv_flow *f = make_flow(m, 0.5, 0.0);
     aeroserv_flow_dual_opts o;
     aeroserv_flow_dual_opts_init(&o);
