@@ -202,5 +202,9 @@ if(AEROSERV_BUILD_TESTS)
              $<TARGET_FILE:aeroserv_app> ${CMAKE_BINARY_DIR}/tests/app_test_flutter_mpi_mpirun ${PROJECT_SOURCE_DIR}
              ${AEROSERV_SHARED_DATA} ${MPIEXEC_EXECUTABLE})
     set_tests_properties(app.test_flutter_mpi.mpirun PROPERTIES LABELS "app;mpi")
+    add_test(NAME app.test_closedloop_seeds.mpirun COMMAND sh ${PROJECT_SOURCE_DIR}/tests/app/test_closedloop_seeds.sh
+             $<TARGET_FILE:aeroserv_app> ${CMAKE_BINARY_DIR}/tests/app_test_closedloop_seeds_mpirun ${PROJECT_SOURCE_DIR}
+             ${AEROSERV_SHARED_DATA} ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(app.test_closedloop_seeds.mpirun PROPERTIES LABELS "app;mpi")
   endif()
 endif()

@@ -28,7 +28,11 @@ static void usage(FILE *f)
             "             linflutter_vg.csv, linflutter_vg.png\n"
             "  closedloop adaptive flutter suppression ([structure], [control]), and the open loop\n"
             "             with the same disturbance; write closedloop_samples.csv,\n"
-            "             closedloop_steps.csv, comparison.png, summary.txt\n"
+            "             closedloop_steps.csv, comparison.png, summary.txt;\n"
+            "             --seeds N: an ensemble of N learning-excitation seeds ([control] seed\n"
+            "             and the next N - 1), one directory each, and ensemble_runs.csv,\n"
+            "             ensemble_envelope.csv, ensemble.png, summary.txt (mean, spread,\n"
+            "             verdicts); under mpirun the seeds are spread over the ranks\n"
             "  case       --doc [FILE]: write the case-file reference (Markdown);\n"
             "             --write FILE: write the case (defaults + file + --set) as INI\n"
             "  version    print the library version\n"
@@ -40,6 +44,7 @@ static void usage(FILE *f)
             "  --quiet                   print nothing but errors\n"
             "  --no-png                  do not call gnuplot\n"
             "  --shard i/n, --merge      flutter: one shard of a job array; merge the shards\n"
+            "  --seeds N                 closedloop: an ensemble of N seeds\n"
             "\n"
             "Without a case file the built-in defaults are used (docs/cases.md).\n");
 }
@@ -90,6 +95,15 @@ int main(int argc, char **argv)
             }
             o.shard_i = si;
             o.shard_n = sn;
+        } else if (strcmp(a, "--seeds") == 0 || strncmp(a, "--seeds=", 8) == 0) {
+            const char *v = a[7] == '=' ? a + 8 : (i + 1 < argc ? argv[++i] : NULL);
+            long ns = 0;
+            int len = 0;
+            if (!v || sscanf(v, "%ld%n", &ns, &len) != 1 || v[len] != '\0' || ns < 1 || ns > 100000) {
+                app_error("--seeds needs a count from 1 to 100000 (got '%s')", v ? v : "");
+                return 2;
+            }
+            o.seeds = ns;
         } else if (strcmp(a, "--merge") == 0) {
             o.merge = 1;
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -105,6 +119,10 @@ int main(int argc, char **argv)
     o.argv = rest;
     if ((o.shard_n || o.merge) && strcmp(o.command, "flutter") != 0) {
         app_error("--shard and --merge are options of aeroserv flutter");
+        return 2;
+    }
+    if (o.seeds && strcmp(o.command, "closedloop") != 0) {
+        app_error("--seeds is an option of aeroserv closedloop");
         return 2;
     }
     if (o.shard_n && o.merge) {

@@ -84,6 +84,20 @@ int app_output_dir(const aeroserv_case *c, char *dir, size_t size)
     return 0;
 }
 
+int app_subdir(char *buf, size_t size, const char *dir, const char *name)
+{
+    int n = snprintf(buf, size, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= size) {
+        app_error("%s/%s: path too long", dir, name);
+        return -1;
+    }
+    if (mkdir_p(buf) != 0) {
+        app_error("%s: cannot create the directory: %s", buf, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
 void app_path(char *buf, size_t size, const char *dir, const char *name)
 {
     snprintf(buf, size, "%s/%s", dir, name);

@@ -18,6 +18,7 @@ typedef struct app_options {
     int no_png;                   /* --no-png */
     int shard_i, shard_n;         /* flutter --shard i/n (1 <= i <= n); 0/0 = none */
     int merge;                    /* flutter --merge */
+    long seeds;                   /* closedloop --seeds N: an ensemble of N seeds; 0 = one run */
     int argc;                     /* remaining sub-command arguments */
     char **argv;
 } app_options;
@@ -43,6 +44,9 @@ aeroserv_case *app_load_case(const app_options *o);
 
 /* Create the output directory (and parents) from [output] dir; fills dir. 0 on success. */
 int app_output_dir(const aeroserv_case *c, char *dir, size_t size);
+
+/* Create the directory dir/name (and parents) into buf. 0 on success, -1 (reported). */
+int app_subdir(char *buf, size_t size, const char *dir, const char *name);
 
 /* Join dir and name into buf. */
 void app_path(char *buf, size_t size, const char *dir, const char *name);

@@ -1,6 +1,7 @@
 /* aeroserv closedloop: adaptive flutter suppression of the 2-DOF section of [structure],
  * the flap driven by the actuator ([control]; docs/closed-loop.md), and the same
- * disturbance in open loop for comparison; checkpoints of both loops and restart. */
+ * disturbance in open loop for comparison; checkpoints of both loops and restart;
+ * --seeds N: an ensemble of learning-excitation seeds, spread over MPI ranks. */
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
@@ -10,6 +11,7 @@
 
 #include "aeroserv/adaptive.h"
 #include "app.h"
+#include "flutter_mpi.h"
 #include "outputs.h"
 #include "progress.h"
 
@@ -30,6 +32,7 @@ typedef struct cl_cfg {
     int compare;
     aeroserv_adaptive_params ap;   /* without the handles */
     const aeroserv_mesh *mesh;
+    aeroserv_mesh_counts nc;
     double *w0;                    /* steady state, 4 n (NULL until steady_start) */
     size_t n;
     long checkpoint_every;         /* flow steps; 0 = no checkpoints */
@@ -513,13 +516,36 @@ static void envelope(const cl_cfg *g, const cl_result *r, cl_env *e)
     }
 }
 
+enum { CL_SUPPRESSED, CL_NOT_SUPPRESSED, CL_UNDECIDED_EARLY, CL_UNDECIDED_SHORT, CL_FAILED };
+
+static int verdict_code(const cl_cfg *g, const cl_result *r, const cl_env *e)
+{
+    if (!e->have_dist) return CL_UNDECIDED_EARLY;
+    const double td = r->s[g->ap.disturbance_sample].t, tend = r->w[r->nw - 1].t;
+    if (tend - td < 2 * g->period) return CL_UNDECIDED_SHORT;
+    return e->t_half >= 0 && e->end <= 0.5 * e->peak ? CL_SUPPRESSED : CL_NOT_SUPPRESSED;
+}
+
+static const char *verdict_text(int v)
+{
+    switch (v) {
+    case CL_SUPPRESSED: return "suppressed";
+    case CL_NOT_SUPPRESSED: return "not suppressed";
+    case CL_UNDECIDED_EARLY: return "undecided (the run ends before the disturbance)";
+    case CL_UNDECIDED_SHORT: return "undecided (the run ends less than 2 pitch periods after the disturbance)";
+    default: return "failed (a step failed)";
+    }
+}
+
+static const char *verdict_short(int v)
+{
+    return v == CL_SUPPRESSED ? "suppressed" : v == CL_NOT_SUPPRESSED ? "not suppressed" : v == CL_FAILED ? "failed" : "undecided";
+}
+
 /* "suppressed", "not suppressed", or "undecided (...)". */
 static const char *verdict(const cl_cfg *g, const cl_result *r, const cl_env *e)
 {
-    if (!e->have_dist) return "undecided (the run ends before the disturbance)";
-    const double td = r->s[g->ap.disturbance_sample].t, tend = r->w[r->nw - 1].t;
-    if (tend - td < 2 * g->period) return "undecided (the run ends less than 2 pitch periods after the disturbance)";
-    return e->t_half >= 0 && e->end <= 0.5 * e->peak ? "suppressed" : "not suppressed";
+    return verdict_text(verdict_code(g, r, e));
 }
 
 static int write_plot(const char *dir, const char *name, int open)
@@ -552,11 +578,530 @@ static int write_plot(const char *dir, const char *name, int open)
     return app_gnuplot(script, tmp, png);
 }
 
+/* Where a run's checkpoints are, for its summary. */
+typedef struct cl_paths {
+    const char *restart, *restart_open; /* the files it continued from */
+    const char *chk, *chk_open;         /* the files it writes ("" when none) */
+} cl_paths;
+
+#define ADD(...) app_appendf(sum, cap, len, __VA_ARGS__)
+
+/* The set-up lines of a summary (mesh to disturbance), the same for every seed. */
+static void setup_lines(char *sum, size_t cap, size_t *len, const aeroserv_case *c, const cl_cfg *g)
+{
+    aeroserv_actuator_params acp;
+    aeroserv_actuator_params_init(&acp);
+    acp.rate_max = g->ap.rate_max;
+    acp.tau = g->ap.tau;
+    acp.beta_max = g->ap.beta_max;
+    aeroserv_actuator *act = NULL;
+    double dmax = 0;
+    if (aeroserv_actuator_create(&acp, &act) == AEROSERV_OK) aeroserv_actuator_get_max_change(act, g->te, &dmax);
+    aeroserv_actuator_destroy(act);
+    ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", g->nc.n_nodes, g->nc.n_cells, g->nc.n_wall_nodes);
+    ADD("  flight         M %g, U %g, mu %g, omega_alpha %.6g (flow time), pitch period %.6g\n", g->mach,
+        g->sp.u_reduced, g->sp.mu, g->omega_a, g->period);
+    ADD("  section        2 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
+        "(x = %.4g c), driven by the actuator\n",
+        g->sp.a, g->sp.x_alpha, g->sp.r_alpha2, g->sp.omega_h_ratio, g->sp.c_beta, g->x_hinge);
+    if (g->sp.eta != 1.0)
+        ADD("  eta            %g: no effect here (the 2-DOF equations have no hinge-moment equation; the flap is "
+            "kinematic)\n",
+            g->sp.eta);
+    ADD("  sampling       T_e %.6g (%g pi/omega_alpha), %ld flow steps of %.6g, %s\n", g->te,
+        app_real(c, "control", "t_e"), g->nps, g->dt, g->dual ? "dual time stepping" : "explicit five-stage Runge-Kutta");
+    char filt[96];
+    if (g->ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
+        snprintf(filt, sizeof filt, "analog Butterworth filter order %d", g->ap.filter_order);
+    else
+        snprintf(filt, sizeof filt, "digital sine-Butterworth filter order %d at %d samples per T_e", g->ap.filter_order,
+                 g->ap.filter_rate);
+    ADD("  sensor         %s at x = %g c, %s, cutoff %.6g (%g of pi/T_e)%s\n", app_string(c, "control", "sensor"),
+        g->ap.sensor_x, filt, app_real(c, "control", "cutoff_fraction") * PI / g->te,
+        app_real(c, "control", "cutoff_fraction"),
+        g->ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG ? ", stepped exactly with the flow" : "");
+    ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
+        g->ap.beta_max / DEG, g->ap.rate_max / DEG, g->ap.tau, dmax / DEG);
+    ADD("  disturbance    %s %g at sample %ld (omega_alpha t/2pi = %.3f)\n", app_string(c, "control", "disturbance"),
+        app_real(c, "control", "disturbance_size"), g->ap.disturbance_sample,
+        (double)g->ap.disturbance_sample * g->te / g->period);
+}
+
+static const char *dual_name(const cl_cfg *g)
+{
+    return g->dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS";
+}
+
+/* The summary of a run (r, and op: the open loop, or NULL) into sum[cap]. */
+static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl_cfg *g, const cl_result *r,
+                         const cl_result *op, const cl_paths *pp)
+{
+    cl_env ec, eo;
+    envelope(g, r, &ec);
+    if (op) envelope(g, op, &eo);
+    long engaged_at = -1;
+    for (long k = 0; k < r->ns; k++)
+        if (r->s[k].phase == AEROSERV_ADAPTIVE_ENGAGED) {
+            engaged_at = k;
+            break;
+        }
+    size_t n = 0, *len = &n;
+    ADD("aeroserv closedloop: %s\n", app_string(c, "case", "name"));
+    setup_lines(sum, cap, len, c, g);
+    if (g->dual)
+        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
+            "steps stopped at the cap unconverged\n",
+            dual_name(g), r->nw ? (double)r->inner_total / (double)r->nw : 0.0, g->max_inner, g->orders,
+            r->unconverged, r->nw);
+    ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
+        "sample %ld\n",
+        g->ap.n_modes, g->ap.lambda, g->ap.r_u, g->ap.learning_samples, g->ap.random_amplitude / DEG, g->ap.seed,
+        engaged_at);
+    ADD("  run            %ld samples (%ld steps), omega_alpha t/2pi up to %.3f, %.1f s%s\n", r->ns, r->nw,
+        r->nw ? r->w[r->nw - 1].t / g->period : 0.0, r->wall_s, r->status == AEROSERV_OK ? "" : " (STOPPED)");
+    if (r->restart_step >= 0) {
+        ADD("  restart        closed loop restarted from %s at step %ld", pp->restart, r->restart_step);
+        if (op && op->restart_step >= 0)
+            ADD("; open loop from %s at step %ld\n", pp->restart_open, op->restart_step);
+        else
+            ADD("%s\n", op ? "; open loop from the start" : "");
+    }
+    if (g->checkpoint_every > 0)
+        ADD("  checkpoint     %s%s%s every %ld steps and at the end\n", pp->chk, op ? " and " : "",
+            op ? pp->chk_open : "", g->checkpoint_every);
+    if (r->status != AEROSERV_OK) ADD("  stopped        %s\n", r->msg);
+    ADD("  pitch amplitude (max |alpha| over one pitch period, deg):\n");
+    ADD("                 before disturbance  first period after  last period  time to halve (periods)\n");
+    char th[32];
+    if (ec.t_half >= 0) snprintf(th, sizeof th, "%.2f", ec.t_half);
+    else snprintf(th, sizeof th, "not halved");
+    ADD("  closed loop    %18.4f  %18.4f  %11.4f  %s\n", ec.before / DEG, ec.peak / DEG, ec.end / DEG, th);
+    if (op) {
+        if (eo.t_half >= 0) snprintf(th, sizeof th, "%.2f", eo.t_half);
+        else snprintf(th, sizeof th, "not halved");
+        ADD("  open loop      %18.4f  %18.4f  %11.4f  %s%s\n", eo.before / DEG, eo.peak / DEG, eo.end / DEG, th,
+            op->status == AEROSERV_OK ? "" : " (STOPPED)");
+    }
+    ADD("  flap           peak |beta| %.4f deg; command limited at %ld of %ld samples; flap at the limit at %ld\n",
+        ec.beta_peak / DEG, ec.saturated, r->ns, ec.at_limit);
+    ADD("  verdict        %s\n", verdict(g, r, &ec));
+    if (op) ADD("  open loop      %s\n", verdict(g, op, &eo));
+}
+
+/* ---- ensembles (--seeds N): one run per learning-excitation seed, spread over ranks ---- */
+
+/* What an ensemble keeps of a seed's run (rank 0 receives it from the rank that ran it). */
+typedef struct cl_seed {
+    long seed;
+    int verdict;                   /* CL_SUPPRESSED ... CL_FAILED */
+    double before, peak, end;      /* max |alpha| over the period before the disturbance, first after, last; rad */
+    double t_half;                 /* pitch periods; < 0: not halved */
+    double beta_peak;              /* rad */
+    long unconverged, steps, inner_total;
+    double wall_s;
+    long n_env;                    /* pitch periods of the record */
+    double *env;                   /* max |alpha| over each pitch period, rad */
+} cl_seed;
+
+#define CL_SEED_HEAD 12            /* doubles before the envelope in a message */
+#define CL_TAG_SEED 31
+
+/* The pitch envelope per pitch period (t in (pP, (p+1)P]) of a run. */
+static int period_envelope(const cl_cfg *g, const cl_result *r, long *n, double **env)
+{
+    const double tend = r->nw ? r->w[r->nw - 1].t : 0;
+    long np = (long)ceil(tend / g->period - 1e-9);
+    if (np < 0) np = 0;
+    *n = np;
+    *env = calloc(np > 0 ? (size_t)np : 1, sizeof **env);
+    if (!*env) return -1;
+    for (long i = 0; i < r->nw; i++) {
+        long p = (long)ceil(r->w[i].t / g->period - 1e-9) - 1;
+        if (p < 0) p = 0;
+        if (p < np) (*env)[p] = fmax((*env)[p], fabs(r->w[i].alpha));
+    }
+    return 0;
+}
+
+static int seed_from_result(const cl_cfg *g, const cl_result *r, cl_seed *e)
+{
+    memset(e, 0, sizeof *e);
+    cl_env v;
+    envelope(g, r, &v);
+    e->seed = (long)g->ap.seed;
+    e->verdict = r->status == AEROSERV_OK ? verdict_code(g, r, &v) : CL_FAILED;
+    e->before = v.before;
+    e->peak = v.peak;
+    e->end = v.end;
+    e->t_half = v.t_half;
+    e->beta_peak = v.beta_peak;
+    e->unconverged = r->unconverged;
+    e->steps = r->nw;
+    e->inner_total = r->inner_total;
+    e->wall_s = r->wall_s;
+    return period_envelope(g, r, &e->n_env, &e->env);
+}
+
+/* A seed's result as doubles (a message between ranks of the same machine kind). */
+static double *seed_pack(const cl_seed *e, size_t *bytes)
+{
+    const size_t n = CL_SEED_HEAD + (size_t)e->n_env;
+    double *b = malloc(n * sizeof *b);
+    if (!b) return NULL;
+    const double head[CL_SEED_HEAD] = {(double)e->seed, e->verdict, e->before, e->peak, e->end, e->t_half,
+                                       e->beta_peak, (double)e->unconverged, (double)e->steps,
+                                       (double)e->inner_total, e->wall_s, (double)e->n_env};
+    memcpy(b, head, sizeof head);
+    if (e->n_env) memcpy(b + CL_SEED_HEAD, e->env, (size_t)e->n_env * sizeof *b);
+    *bytes = n * sizeof *b;
+    return b;
+}
+
+static int seed_unpack(const void *buf, size_t bytes, cl_seed *e)
+{
+    memset(e, 0, sizeof *e);
+    if (bytes < CL_SEED_HEAD * sizeof(double) || bytes % sizeof(double)) return -1;
+    const double *b = buf;
+    const size_t n_env = bytes / sizeof(double) - CL_SEED_HEAD;
+    if (b[11] != (double)n_env) return -1;
+    e->seed = (long)b[0];
+    e->verdict = (int)b[1];
+    e->before = b[2];
+    e->peak = b[3];
+    e->end = b[4];
+    e->t_half = b[5];
+    e->beta_peak = b[6];
+    e->unconverged = (long)b[7];
+    e->steps = (long)b[8];
+    e->inner_total = (long)b[9];
+    e->wall_s = b[10];
+    e->n_env = (long)n_env;
+    e->env = calloc(n_env ? n_env : 1, sizeof *e->env);
+    if (!e->env) return -1;
+    if (n_env) memcpy(e->env, b + CL_SEED_HEAD, n_env * sizeof *e->env);
+    return 0;
+}
+
+/* Mean, sample standard deviation, min and max of n values. */
+typedef struct cl_stat {
+    long n;
+    double mean, sd, min, max;
+} cl_stat;
+
+static cl_stat stat_of(const double *x, long n)
+{
+    cl_stat s = {n, 0, 0, 0, 0};
+    if (n > 0) s.min = s.max = x[0];
+    for (long i = 0; i < n; i++) {
+        s.mean += x[i];
+        s.min = fmin(s.min, x[i]);
+        s.max = fmax(s.max, x[i]);
+    }
+    if (n) s.mean /= (double)n;
+    for (long i = 0; i < n; i++) s.sd += (x[i] - s.mean) * (x[i] - s.mean);
+    s.sd = n > 1 ? sqrt(s.sd / (double)(n - 1)) : 0;
+    return s;
+}
+
+static void stat_line(char *sum, size_t cap, size_t *len, const char *label, const double *x, long n, double scale)
+{
+    cl_stat s = stat_of(x, n); /* scale > 0 */
+    s.mean *= scale;
+    s.sd *= scale;
+    s.min *= scale;
+    s.max *= scale;
+    if (n == 0) ADD("  %-28s (none)\n", label);
+    else if (n == 1) ADD("  %-28s %10.4f %10s %10s %10.4f %10.4f  (1 run)\n", label, s.mean, "-", "-", s.min, s.max);
+    else
+        ADD("  %-28s %10.4f %10.4f %10.4f %10.4f %10.4f  (%ld runs)\n", label, s.mean, s.sd, s.sd / sqrt((double)n),
+            s.min, s.max, n);
+}
+
+static int write_ensemble_runs(const char *dir, const cl_seed *e, long n)
+{
+    out_file f;
+    if (!out_open(&f, dir, "ensemble_runs.csv")) return -1;
+    fprintf(f.f, "seed,verdict,before_deg,first_period_after_deg,last_period_deg,t_half_periods,beta_peak_deg,"
+                 "unconverged_steps,steps,inner_per_step,wall_s\n");
+    for (long i = 0; i < n; i++)
+        fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f\n", e[i].seed,
+                verdict_short(e[i].verdict),
+                e[i].before / DEG, e[i].peak / DEG, e[i].end / DEG, e[i].t_half, e[i].beta_peak / DEG,
+                e[i].unconverged, e[i].steps, e[i].steps ? (double)e[i].inner_total / (double)e[i].steps : 0.0,
+                e[i].wall_s);
+    return out_close(&f);
+}
+
+/* per pitch period (by its end, omega_alpha t/2pi): mean, sd, min, max over the seeds, the
+ * open loop, each seed */
+static int write_ensemble_envelope(const char *dir, const cl_seed *e, long n, const cl_seed *open)
+{
+    long np = open ? open->n_env : 0;
+    for (long i = 0; i < n; i++) np = e[i].n_env > np ? e[i].n_env : np;
+    double *x = malloc((n ? (size_t)n : 1) * sizeof *x);
+    out_file f;
+    if (!x || !out_open(&f, dir, "ensemble_envelope.csv")) {
+        if (!x) app_error("out of memory");
+        free(x);
+        return -1;
+    }
+    fprintf(f.f, "omega_t_over_2pi_end,mean_deg,sd_deg,min_deg,max_deg,open_loop_deg");
+    for (long i = 0; i < n; i++) fprintf(f.f, ",seed_%ld_deg", e[i].seed);
+    fputc('\n', f.f);
+    for (long p = 0; p < np; p++) {
+        long m = 0;
+        for (long i = 0; i < n; i++)
+            if (p < e[i].n_env) x[m++] = e[i].env[p] / DEG;
+        cl_stat s = stat_of(x, m);
+        fprintf(f.f, "%ld", p + 1);
+        if (m) fprintf(f.f, ",%.8g,%.8g,%.8g,%.8g", s.mean, s.sd, s.min, s.max);
+        else fprintf(f.f, ",,,,");
+        if (open && p < open->n_env) fprintf(f.f, ",%.8g", open->env[p] / DEG);
+        else fprintf(f.f, ",");
+        for (long i = 0; i < n; i++) {
+            if (p < e[i].n_env) fprintf(f.f, ",%.8g", e[i].env[p] / DEG);
+            else fprintf(f.f, ",");
+        }
+        fputc('\n', f.f);
+    }
+    free(x);
+    return out_close(&f);
+}
+
+static int write_ensemble_plot(const char *dir, const char *name, long n, int open, double t_dist)
+{
+    char png[4096], tmp[4200], csv[4200], script[4096 * 3];
+    out_png_paths(dir, "ensemble.png", png, sizeof png, tmp, sizeof tmp);
+    app_path(csv, sizeof csv, dir, "ensemble_envelope.csv");
+    snprintf(script, sizeof script,
+             "set terminal pngcairo size 1200,700 font 'sans,14'\n"
+             "set output '%s'\n"
+             "set datafile separator ','\n"
+             "set grid\n"
+             "set key top left\n"
+             "set title \"%s: %ld seeds\" noenhanced\n"
+             "set xlabel 'pitch period {/Symbol w}_{/Symbol a} t/2{/Symbol p}'\n"
+             "set ylabel 'max |{/Symbol a}| over the period (deg)'\n"
+             "set arrow from %.6g, graph 0 to %.6g, graph 1 nohead dt 3 lc rgb '#404040'\n"
+             "plot for [k=7:%ld] '%s' skip 1 using 1:k with lines lw 1 lc rgb '#d8b0a8' notitle, \\\n"
+             "  '' skip 1 using 1:($2-$3):($2+$3) with filledcurves fs transparent solid 0.25 lc rgb '#c03020' "
+             "title 'mean +- sd', \\\n"
+             "  '' skip 1 using 1:2 with lines lw 3 lc rgb '#c03020' title 'closed loop, mean'%s\n",
+             tmp, name, n, t_dist, t_dist, 6 + n, csv,
+             open ? ", \\\n  '' skip 1 using 1:6 with lines lw 2 dt 2 lc rgb '#404040' title 'open loop'" : "");
+    return app_gnuplot(script, tmp, png);
+}
+
+static void seed_line(const cl_seed *e)
+{
+    char th[48] = "";
+    if (e->t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->t_half);
+    printf("  seed %-6ld %-15s last period %8.4f deg%s; %ld of %ld steps unconverged; %.1f s\n", e->seed,
+           verdict_short(e->verdict),
+           e->end / DEG, th, e->unconverged, e->steps, e->wall_s);
+    fflush(stdout);
+}
+
+/* One seed's run into dir/seed_<s>/ (its CSV, summary and plot, without the open loop). */
+static int ensemble_member(const app_options *o, const aeroserv_case *c, cl_cfg *g, const char *dir, long seed,
+                           progress *prog, cl_seed *e)
+{
+    char sub[4200], name[64], label[96], chk[4300];
+    snprintf(name, sizeof name, "seed_%ld", seed);
+    if (app_subdir(sub, sizeof sub, dir, name) != 0) return -1;
+    app_path(chk, sizeof chk, sub, "closedloop.checkpoint");
+    g->ap.seed = (unsigned long)seed;
+    snprintf(label, sizeof label, "seed %ld", seed);
+    cl_result r;
+    const cl_ckpt ck = {g->checkpoint_every > 0 ? chk : NULL, NULL, 0};
+    int rc = -1;
+    if (run_loop(c, g, 0, &ck, &r, prog, label) < 0) goto out;
+    if (r.status != AEROSERV_OK) app_error("seed %ld: %s", seed, r.msg);
+    if (g->dual && r.unconverged > 0)
+        app_error("warning: seed %ld: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
+                  "dual_max_inner = %d) short of the %g orders asked",
+                  seed, r.unconverged, r.nw, g->max_inner, g->orders);
+    if (write_samples(sub, g, &r, NULL) != 0 || write_steps(sub, g, &r, NULL) != 0) goto out;
+    char sum[8192];
+    const cl_paths pp = {"", "", chk, ""};
+    summary_text(sum, sizeof sum, c, g, &r, NULL, &pp);
+    if (out_write_text(sub, "summary.txt", sum) != 0) goto out;
+    int png = 1;
+    aeroserv_case_get_bool(c, "output", "png", &png);
+    if (png && !o->no_png && write_plot(sub, app_string(c, "case", "name"), 0) < 0) goto out;
+    if (seed_from_result(g, &r, e) != 0) {
+        app_error("out of memory");
+        goto out;
+    }
+    rc = 0;
+out:
+    result_free(&r);
+    return rc;
+}
+
+/* The ensemble: the seeds [control] seed ... seed + N - 1, seed j on rank j mod size; rank
+ * 0 runs the open loop once (the flap held: no seed in it), gathers, writes and prints.
+ * 0 every run completed; 1 all ran, some step failed; -1 an error (reported). */
+static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g, const char *dir, progress *prog,
+                        int rank, int size)
+{
+    const long n = o->seeds, s0 = (long)g->ap.seed;
+    if (s0 > 2147483647L - (n - 1)) {
+        app_error("[control] seed %ld and --seeds %ld: seeds beyond 2147483647", s0, n);
+        return -1;
+    }
+    int rc = -1;
+    cl_seed *e = calloc((size_t)n, sizeof *e), open;
+    memset(&open, 0, sizeof open);
+    int *have = calloc((size_t)n, sizeof *have);
+    cl_result ro;
+    memset(&ro, 0, sizeof ro);
+    if (!e || !have) {
+        app_error("out of memory");
+        goto out;
+    }
+    if (rank == 0 && !o->quiet) {
+        printf("aeroserv closedloop: %s: %ld seeds (%ld to %ld)%s\n", app_string(c, "case", "name"), n, s0, s0 + n - 1,
+               size > 1 ? " over MPI ranks" : "");
+        fflush(stdout);
+    }
+    if (rank == 0 && g->compare) {
+        char sub[4200];
+        const cl_ckpt ck = {NULL, NULL, 0};
+        if (app_subdir(sub, sizeof sub, dir, "open_loop") != 0 || run_loop(c, g, 1, &ck, &ro, prog, "open loop") < 0)
+            goto out;
+        if (ro.status != AEROSERV_OK) app_error("open loop: %s", ro.msg);
+        if (write_samples(sub, g, &ro, NULL) != 0 || write_steps(sub, g, &ro, NULL) != 0 ||
+            seed_from_result(g, &ro, &open) != 0)
+            goto out;
+    }
+    for (long j = rank; j < n; j += size) {
+        if (ensemble_member(o, c, g, dir, s0 + j, prog, &e[j]) != 0) {
+            if (size > 1) fmpi_abort(1);
+            goto out;
+        }
+        have[j] = 1;
+        if (rank == 0 && !o->quiet) seed_line(&e[j]);
+        if (rank > 0) {
+            size_t bytes = 0;
+            double *b = seed_pack(&e[j], &bytes);
+            if (!b) {
+                app_error("MPI rank %d: out of memory", rank);
+                fmpi_abort(1);
+            }
+            fmpi_send(0, CL_TAG_SEED, b, bytes);
+            free(b);
+        }
+    }
+    if (rank > 0) {
+        rc = 0;
+        goto out;
+    }
+    for (long got = 0, want = n - (n + size - 1) / size; got < want; got++) {
+        int src = 0, tag = 0;
+        void *buf = NULL;
+        size_t bytes = 0;
+        cl_seed x;
+        if (fmpi_recv(1, &src, &tag, &buf, &bytes) < 0 || tag != CL_TAG_SEED || seed_unpack(buf, bytes, &x) != 0 ||
+            x.seed < s0 || x.seed >= s0 + n || have[x.seed - s0]) {
+            app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", src, tag, bytes);
+            free(buf);
+            fmpi_abort(1);
+        }
+        free(buf);
+        e[x.seed - s0] = x;
+        have[x.seed - s0] = 1;
+        if (!o->quiet) seed_line(&x);
+    }
+    /* the tables, the plot, the summary */
+    if (write_ensemble_runs(dir, e, n) != 0 || write_ensemble_envelope(dir, e, n, g->compare ? &open : NULL) != 0)
+        goto out;
+    double *v[5];
+    long cnt[5] = {0, 0, 0, 0, 0}, nh = 0, nok = 0, unc = 0, steps = 0, inner = 0;
+    int fail = 0;
+    for (int k = 0; k < 5; k++) fail |= !(v[k] = malloc((size_t)n * sizeof(double)));
+    if (fail) {
+        for (int k = 0; k < 5; k++) free(v[k]);
+        app_error("out of memory");
+        goto out;
+    }
+    double wall = 0;
+    for (long i = 0; i < n; i++) {
+        cnt[e[i].verdict == CL_UNDECIDED_SHORT ? CL_UNDECIDED_EARLY : e[i].verdict]++;
+        unc += e[i].unconverged;
+        steps += e[i].steps;
+        inner += e[i].inner_total;
+        wall += e[i].wall_s;
+        if (e[i].verdict == CL_FAILED) continue;
+        v[0][nok] = e[i].before;
+        v[1][nok] = e[i].peak;
+        v[2][nok] = e[i].end;
+        v[3][nok] = e[i].end / fmax(e[i].peak, 1e-300);
+        nok++;
+        if (e[i].t_half >= 0) v[4][nh++] = e[i].t_half;
+    }
+    char sum[8192];
+    const size_t cap = sizeof sum;
+    size_t nlen = 0, *len = &nlen;
+    ADD("aeroserv closedloop: %s: an ensemble of %ld seeds (%ld to %ld)%s\n", app_string(c, "case", "name"), n, s0,
+        s0 + n - 1, size > 1 ? " over MPI ranks" : "");
+    setup_lines(sum, cap, len, c, g);
+    if (g->dual)
+        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
+            "steps stopped at the cap unconverged (all seeds)\n",
+            dual_name(g), steps ? (double)inner / (double)steps : 0.0, g->max_inner, g->orders, unc, steps);
+    ADD("  runs           %.1f s of runs in all\n", wall);
+    ADD("  verdicts       %ld suppressed, %ld not suppressed, %ld undecided, %ld failed (of %ld)\n",
+        cnt[CL_SUPPRESSED], cnt[CL_NOT_SUPPRESSED], cnt[CL_UNDECIDED_EARLY], cnt[CL_FAILED], n);
+    ADD("  pitch amplitude (max |alpha| over one pitch period, deg), over the seeds:\n");
+    ADD("  %-28s %10s %10s %10s %10s %10s\n", "", "mean", "sd", "std error", "min", "max");
+    stat_line(sum, cap, len, "before disturbance", v[0], nok, 1 / DEG);
+    stat_line(sum, cap, len, "first period after", v[1], nok, 1 / DEG);
+    stat_line(sum, cap, len, "last period", v[2], nok, 1 / DEG);
+    stat_line(sum, cap, len, "last / first period after", v[3], nok, 1);
+    stat_line(sum, cap, len, "time to halve (periods)", v[4], nh, 1);
+    if (g->compare)
+        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n", open.before / DEG,
+            open.peak / DEG, open.end / DEG, verdict_text(open.verdict));
+    for (int k = 0; k < 5; k++) free(v[k]);
+    if (out_write_text(dir, "summary.txt", sum) != 0) goto out;
+    if (!o->quiet) {
+        fputs(sum, stdout);
+        printf("  results in     %s/ (ensemble_runs.csv, ensemble_envelope.csv, ensemble.png, seed_<s>/%s)\n", dir,
+               g->compare ? ", open_loop/" : "");
+    }
+    int png = 1;
+    aeroserv_case_get_bool(c, "output", "png", &png);
+    const double t_dist = (double)g->ap.disturbance_sample * g->te / g->period;
+    if (png && !o->no_png && write_ensemble_plot(dir, app_string(c, "case", "name"), n, g->compare, t_dist) < 0)
+        goto out;
+    rc = cnt[CL_FAILED] == 0 && ro.status == AEROSERV_OK ? 0 : 1;
+out:
+    if (e)
+        for (long i = 0; i < n; i++) free(e[i].env);
+    free(e);
+    free(have);
+    free(open.env);
+    result_free(&ro);
+    return rc;
+}
+#undef ADD
+
 int cmd_closedloop(const app_options *o)
 {
+    int rank = 0, size = 1;
+    if (fmpi_start(&rank, &size) != 0) return 1;
+    if (size > 1 && !o->seeds) {
+        if (rank == 0) app_error("closedloop under mpirun: give --seeds N (one run needs one process)");
+        fmpi_stop();
+        return 1;
+    }
     aeroserv_case *c = app_load_case(o);
-    if (!c) return 1;
-    int rc = 1;
+    if (!c) {
+        if (size > 1) fmpi_abort(1);
+        return 1;
+    }
+    int rc = 1, ensemble_done = 0;
     aeroserv_mesh *m = NULL;
     cl_result rc_closed, rc_open;
     memset(&rc_closed, 0, sizeof rc_closed);
@@ -597,14 +1142,21 @@ int cmd_closedloop(const app_options *o)
         app_error("%s", aeroserv_case_last_error(c));
         goto out;
     }
+    if (o->seeds && restart[0]) {
+        char origin[512];
+        app_key_origin(c, "control", "restart", origin, sizeof origin);
+        app_error("%s: --seeds runs every seed from the start (a seed's checkpoint is DIR/seed_<s>/closedloop.checkpoint: "
+                  "continue one seed alone with --set control.seed=<s>)",
+                  origin);
+        goto out;
+    }
     if (app_output_dir(c, dir, sizeof dir) != 0) goto out;
     if (!(m = app_build_mesh(c))) goto out;
     g.mesh = m;
-    aeroserv_mesh_counts nc;
-    aeroserv_mesh_get_counts(m, &nc);
-    g.n = nc.n_nodes;
-    progress_init(&prog, progress_wanted(c, o->quiet));
-    g.quiet = o->quiet;
+    aeroserv_mesh_get_counts(m, &g.nc);
+    g.n = g.nc.n_nodes;
+    progress_init(&prog, rank == 0 && progress_wanted(c, o->quiet));
+    g.quiet = o->quiet || rank > 0;
     g.nps = app_int(c, "control", "steps_per_sample");
     if (g.nps == 0 && g.dual) g.nps = 8;
     /* the steady start now, unless a restart needs it neither for the time step nor
@@ -629,6 +1181,12 @@ int cmd_closedloop(const app_options *o)
         app_error("%s: the time step T_e/%ld = %g exceeds the explicit stability limit %g of scheme = explicit "
                   "(CFL %g of [flow]): use steps_per_sample = 0 (automatic) or at least %.0f",
                   origin, g.nps, g.dt, g.dt_stable, app_real(c, "flow", "cfl"), ceil(g.te / g.dt_stable));
+        goto out;
+    }
+    if (o->seeds) {
+        int erc = run_ensemble(o, c, &g, dir, &prog, rank, size);
+        ensemble_done = erc >= 0;
+        rc = erc == 0 ? 0 : 1;
         goto out;
     }
 
@@ -666,101 +1224,13 @@ int cmd_closedloop(const app_options *o)
     if (write_samples(dir, &g, &rc_closed, op) != 0 || write_steps(dir, &g, &rc_closed, op) != 0) goto out;
 
     /* summary */
-    cl_env ec, eo;
     if (g.dual && rc_closed.unconverged > 0)
         app_error("warning: closed loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
                   "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
                   rc_closed.unconverged, rc_closed.nw, g.max_inner, g.orders);
-    envelope(&g, &rc_closed, &ec);
-    if (op) envelope(&g, op, &eo);
-    aeroserv_actuator_params acp;
-    aeroserv_actuator_params_init(&acp);
-    acp.rate_max = g.ap.rate_max;
-    acp.tau = g.ap.tau;
-    acp.beta_max = g.ap.beta_max;
-    aeroserv_actuator *act = NULL;
-    double dmax = 0;
-    if (aeroserv_actuator_create(&acp, &act) == AEROSERV_OK) aeroserv_actuator_get_max_change(act, g.te, &dmax);
-    aeroserv_actuator_destroy(act);
-    long engaged_at = -1;
-    for (long k = 0; k < rc_closed.ns; k++)
-        if (rc_closed.s[k].phase == AEROSERV_ADAPTIVE_ENGAGED) {
-            engaged_at = k;
-            break;
-        }
     char sum[8192];
-    size_t len = 0;
-#define ADD(...) app_appendf(sum, sizeof sum, &len, __VA_ARGS__)
-    ADD("aeroserv closedloop: %s\n", name);
-    ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", nc.n_nodes, nc.n_cells, nc.n_wall_nodes);
-    ADD("  flight         M %g, U %g, mu %g, omega_alpha %.6g (flow time), pitch period %.6g\n", g.mach,
-        g.sp.u_reduced, g.sp.mu, g.omega_a, g.period);
-    ADD("  section        2 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
-        "(x = %.4g c), driven by the actuator\n",
-        g.sp.a, g.sp.x_alpha, g.sp.r_alpha2, g.sp.omega_h_ratio, g.sp.c_beta, g.x_hinge);
-    if (g.sp.eta != 1.0)
-        ADD("  eta            %g: no effect here (the 2-DOF equations have no hinge-moment equation; the flap is "
-            "kinematic)\n",
-            g.sp.eta);
-    ADD("  sampling       T_e %.6g (%g pi/omega_alpha), %ld flow steps of %.6g, %s\n", g.te,
-        app_real(c, "control", "t_e"), g.nps, g.dt,
-        g.dual ? "dual time stepping" : "explicit five-stage Runge-Kutta");
-    if (g.dual)
-        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
-            "steps stopped at the cap unconverged\n",
-            g.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
-            rc_closed.nw ? (double)rc_closed.inner_total / (double)rc_closed.nw : 0.0, g.max_inner, g.orders,
-            rc_closed.unconverged, rc_closed.nw);
-    char filt[96];
-    if (g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG)
-        snprintf(filt, sizeof filt, "analog Butterworth filter order %d", g.ap.filter_order);
-    else
-        snprintf(filt, sizeof filt, "digital sine-Butterworth filter order %d at %d samples per T_e", g.ap.filter_order,
-                 g.ap.filter_rate);
-    ADD("  sensor         %s at x = %g c, %s, cutoff %.6g (%g of pi/T_e)%s\n", app_string(c, "control", "sensor"),
-        g.ap.sensor_x, filt, app_real(c, "control", "cutoff_fraction") * PI / g.te,
-        app_real(c, "control", "cutoff_fraction"),
-        g.ap.filter_model == AEROSERV_ADAPTIVE_FILTER_ANALOG ? ", stepped exactly with the flow" : "");
-    ADD("  actuator       beta_max %g deg, rate %.6g deg per flow time, tau %g; at most %.4g deg per T_e\n",
-        g.ap.beta_max / DEG, g.ap.rate_max / DEG, g.ap.tau, dmax / DEG);
-    ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
-        "sample %ld\n",
-        g.ap.n_modes, g.ap.lambda, g.ap.r_u, g.ap.learning_samples, g.ap.random_amplitude / DEG, g.ap.seed,
-        engaged_at);
-    ADD("  disturbance    %s %g at sample %ld (omega_alpha t/2pi = %.3f)\n", app_string(c, "control", "disturbance"),
-        app_real(c, "control", "disturbance_size"), g.ap.disturbance_sample,
-        (double)g.ap.disturbance_sample * g.te / g.period);
-    ADD("  run            %ld samples (%ld steps), omega_alpha t/2pi up to %.3f, %.1f s%s\n", rc_closed.ns,
-        rc_closed.nw, rc_closed.nw ? rc_closed.w[rc_closed.nw - 1].t / g.period : 0.0, rc_closed.wall_s,
-        rc_closed.status == AEROSERV_OK ? "" : " (STOPPED)");
-    if (rc_closed.restart_step >= 0) {
-        ADD("  restart        closed loop restarted from %s at step %ld", restart, rc_closed.restart_step);
-        if (op && rc_open.restart_step >= 0)
-            ADD("; open loop from %s at step %ld\n", restart_open, rc_open.restart_step);
-        else
-            ADD("%s\n", op ? "; open loop from the start" : "");
-    }
-    if (g.checkpoint_every > 0)
-        ADD("  checkpoint     %s%s%s every %ld steps and at the end\n", chk, op ? " and " : "", op ? chk_open : "",
-            g.checkpoint_every);
-    if (rc_closed.status != AEROSERV_OK) ADD("  stopped        %s\n", rc_closed.msg);
-    ADD("  pitch amplitude (max |alpha| over one pitch period, deg):\n");
-    ADD("                 before disturbance  first period after  last period  time to halve (periods)\n");
-    char th[32];
-    if (ec.t_half >= 0) snprintf(th, sizeof th, "%.2f", ec.t_half);
-    else snprintf(th, sizeof th, "not halved");
-    ADD("  closed loop    %18.4f  %18.4f  %11.4f  %s\n", ec.before / DEG, ec.peak / DEG, ec.end / DEG, th);
-    if (op) {
-        if (eo.t_half >= 0) snprintf(th, sizeof th, "%.2f", eo.t_half);
-        else snprintf(th, sizeof th, "not halved");
-        ADD("  open loop      %18.4f  %18.4f  %11.4f  %s%s\n", eo.before / DEG, eo.peak / DEG, eo.end / DEG, th,
-            rc_open.status == AEROSERV_OK ? "" : " (STOPPED)");
-    }
-    ADD("  flap           peak |beta| %.4f deg; command limited at %ld of %ld samples; flap at the limit at %ld\n",
-        ec.beta_peak / DEG, ec.saturated, rc_closed.ns, ec.at_limit);
-    ADD("  verdict        %s\n", verdict(&g, &rc_closed, &ec));
-    if (op) ADD("  open loop      %s\n", verdict(&g, op, &eo));
-#undef ADD
+    const cl_paths pp = {restart, restart_open, chk, chk_open};
+    summary_text(sum, sizeof sum, c, &g, &rc_closed, op, &pp);
     int wrc = out_write_text(dir, "summary.txt", sum);
     if (!o->quiet) {
         fputs(sum, stdout);
@@ -778,5 +1248,7 @@ out:
     free(g.w0);
     aeroserv_mesh_destroy(m);
     aeroserv_case_destroy(c);
+    if (size > 1 && rc != 0 && !ensemble_done) fmpi_abort(1); /* the other ranks may wait for this one */
+    fmpi_stop();
     return rc;
 }

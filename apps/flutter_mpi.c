@@ -98,8 +98,8 @@ int fmpi_start(int *rank, int *size)
         const char *r = getenv("OMPI_COMM_WORLD_RANK");
         if (!r) r = getenv("PMI_RANK");
         if (!r || atoi(r) == 0)
-            fprintf(stderr, "aeroserv: flutter: started as %s processes but built without MPI "
-                            "(-DAEROSERV_WITH_MPI=ON with libopenmpi-dev): run one process, or --shard i/n\n", n);
+            fprintf(stderr, "aeroserv: started as %s processes but built without MPI "
+                            "(-DAEROSERV_WITH_MPI=ON with libopenmpi-dev): run one process (flutter: or --shard i/n)\n", n);
         return -1;
     }
     return 0;
