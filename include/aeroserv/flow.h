@@ -234,6 +234,12 @@ typedef struct aeroserv_flow_dual_report {
  *         and dual-time solves together; 0 if the scheme was never used). @since 0.3 */
 AEROSERV_API long aeroserv_flow_get_krylov_total(const aeroserv_flow *flow);
 
+/** @brief Dual-time steps since the flow was created whose Newton-Krylov inner solve failed
+ *         (a non-physical inner state after the three pseudo-time CFL restarts, or a singular
+ *         block ILU pivot) and that LU-SGS then did again from the step's start
+ *         (docs/theory.md §7.1). 0 with LU-SGS or RK5. @since 0.3 */
+AEROSERV_API long aeroserv_flow_get_fallback_total(const aeroserv_flow *flow);
+
 /** @brief Defaults. @since 0.1 */
 AEROSERV_API void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o);
 

@@ -155,6 +155,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
+        f->nk_fallbacks++;
         cfl_scale = 1.0;
         aeroserv__flow_copy_state(f->w, f->w0, nn);
     }

@@ -95,6 +95,9 @@ struct aeroserv_flow {
     /* Newton-Krylov inner solver (newton.c), allocated on first use */
     struct aeroserv__nk *nk;
     long krylov_total;               /* GMRES iterations since create */
+    long nk_fallbacks;               /* dual steps whose Newton-Krylov solve failed and LU-SGS redid */
+    int nk_fail_inject;              /* test hook (tests/unit/test_newton.c): the next n Newton-Krylov
+                                        iterations meet a singular ILU pivot */
 };
 
 /* The JST coefficients of an edge from its nodes' switches ni, nj (docs/theory.md §7, §7.1):

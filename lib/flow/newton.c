@@ -384,6 +384,10 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
     }
     assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
     long bad = ilu0(k);
+    if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
+        f->nk_fail_inject--;
+        bad = 0;
+    }
     if (bad >= 0)
         return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED, "Newton-Krylov: singular block ILU pivot at node %ld",
                               bad);

@@ -239,6 +239,54 @@ static void dual_newton(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* ---- robustness: a failing Newton-Krylov step is redone by LU-SGS ---- */
+static void fallback_lusgs(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
+    aeroserv_flow *f[3] = {make_flow(m, 0.5, 0.0), make_flow(m, 0.5, 0.0), make_flow(m, 0.5, 0.0)};
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 8;
+    for (int s = 0; s < 3; s++) assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
+    pitch p = {2.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
+    const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
+    /* f[0]: Newton-Krylov, its second step's first iteration meets an (injected) singular
+     * pivot; f[1]: Newton-Krylov, unhindered; f[2]: LU-SGS throughout */
+    aeroserv_flow_dual_report r[3][3];
+    for (int n = 0; n < 3; n++) {
+        for (int s = 0; s < 3; s++) {
+            aeroserv_flow_dual_opts o;
+            aeroserv_flow_dual_opts_init(&o);
+            o.orders = 4;
+            o.max_inner = 2000;
+            o.cfl = 30;
+            o.scheme = s == 2 ? AEROSERV_STEADY_LUSGS : AEROSERV_STEADY_NEWTON;
+            if (s == 0 && n == 1) f[0]->nk_fail_inject = 1;
+            assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r[s][n]), AEROSERV_OK);
+            assert_true(r[s][n].converged);
+        }
+    }
+    assert_int_equal(f[0]->nk_fail_inject, 0);
+    assert_int_equal(aeroserv_flow_get_fallback_total(f[0]), 1);
+    assert_int_equal(aeroserv_flow_get_fallback_total(f[1]), 0);
+    assert_int_equal(aeroserv_flow_get_fallback_total(f[2]), 0);
+    /* the redone step spent its one failed iteration, then the LU-SGS iterations of the
+     * step from the same start */
+    print_message("fallback: step 2 by Newton-Krylov %d iterations; injected failure, redone by LU-SGS: %d (LU-SGS "
+                  "alone from the same state would need about %d)\n",
+                  r[1][1].inner, r[0][1].inner, r[2][1].inner);
+    assert_true(r[0][1].inner > r[1][1].inner);
+    /* all three solved the same equations to 4 orders */
+    aeroserv_flow_loads a, b, c;
+    aeroserv_flow_get_loads(f[0], &a);
+    aeroserv_flow_get_loads(f[1], &b);
+    aeroserv_flow_get_loads(f[2], &c);
+    assert_true(fabs(a.cl - b.cl) < 1e-4 && fabs(a.cl - c.cl) < 1e-4);
+    for (int s = 0; s < 3; s++) aeroserv_flow_destroy(f[s]);
+    aeroserv_mesh_destroy(m);
+}
+
 /* ---- transonic: the smoothed JST switches (jst_smoothing) make Newton-Krylov converge ---- */
 static void transonic_smoothed(void **state)
 {
@@ -298,7 +346,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
-        cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(bad_options),
+        cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(fallback_lusgs), cmocka_unit_test(bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
