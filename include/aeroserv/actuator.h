@@ -1,7 +1,7 @@
 /**
  * @file actuator.h
  * @brief Kinematic flap actuator (rate limit, optional first-order lag, amplitude limit)
- *        and the acceleration sensor's scaling (DESIGN.md §6).
+ *        and the acceleration sensor's scaling (docs/control-filter-actuator.md).
  *
  * The paper's "simple actuator dynamics": the flap angle beta (radians, positive
  * trailing-edge down) is prescribed kinematically, its inertia neglected. Over each call
@@ -11,7 +11,7 @@
  * This motion is integrated exactly (the catch-up instants are found to rounding).
  * Because c, f and beta start within the limits, beta never leaves them.
  *
- * Units (DESIGN.md §2): time is flow time c/a_inf, rates are rad per flow time. The paper
+ * Units (docs/theory.md §1): time is flow time c/a_inf, rates are rad per flow time. The paper
  * gives its rate, 1 deg per c sqrt(gamma)/a_inf, in its own time unit c sqrt(gamma)/a_inf,
  * so the default rate_max is (pi/180)/sqrt(1.4) = 0.0147507 rad per flow time; with
  * c = 10 ft and a_inf = 1100 ft/s (c sqrt(gamma)/a_inf = 0.0107565 s) this is 92.97 deg/s,
@@ -151,7 +151,7 @@ AEROSERV_API aeroserv_status aeroserv_actuator_get_max_change(const aeroserv_act
  * @brief The paper's sensor scaling: y = 100 acc.
  *
  * The paper multiplies the measured vertical acceleration by 100 c/a_inf^2. Our
- * accelerations are already in units of a_inf^2/c (DESIGN.md §2), so the scaled output is
+ * accelerations are already in units of a_inf^2/c (docs/theory.md §1), so the scaled output is
  * 100 times the nondimensional acceleration; the sign is passed through unchanged.
  * @param[in]  acc vertical acceleration at the sensor, a_inf^2/c (finite).
  * @param[out] y   scaled sensor output.

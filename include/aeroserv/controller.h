@@ -1,6 +1,6 @@
 /**
  * @file controller.h
- * @brief Adaptive LQ control on the identified ARMA model (DESIGN.md §6).
+ * @brief Adaptive LQ control on the identified ARMA model (docs/control-estimator-lq.md).
  *
  * The ARMA model y_k = sum_{i=1..n_a} a_i y_{k-i} + sum_{i=1..n_b} b_i u_{k-i} of
  * aeroserv_estimator (theta = (a, b)) is realised in observable canonical form of order

@@ -4,7 +4,7 @@
  *        paper's two-step scheme (spring sub-mesh around the flap, then rigid pitch and
  *        plunge blended to the far field).
  *
- * Lengths in chords, angles in radians (DESIGN.md §2). Signs: pitch alpha nose-up
+ * Lengths in chords, angles in radians (docs/theory.md §1). Signs: pitch alpha nose-up
  * positive (clockwise rotation about the pivot), plunge h positive down, flap beta
  * trailing-edge down positive (clockwise rotation about the hinge). The algorithm is
  * described in docs/deformer.md.

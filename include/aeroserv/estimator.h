@@ -1,7 +1,7 @@
 /**
  * @file estimator.h
  * @brief On-line identification of the SISO ARMA model of the aeroservoelastic system by
- *        recursive least squares in Bierman's U-D factorised form (DESIGN.md §6).
+ *        recursive least squares in Bierman's U-D factorised form (docs/control-estimator-lq.md).
  *
  * Model (deterministic ARMA, n_a autoregressive and n_b moving-average coefficients,
  * n_a = n_b = 2M for M modes by default):

@@ -2,9 +2,9 @@
  * @file flow.h
  * @brief 2-D Euler flow on a moving, deforming mesh: node-centred edge-based central
  *        scheme with JST dissipation, characteristic far field, ALE fluxes satisfying the
- *        discrete geometric conservation law, five-stage Runge-Kutta (DESIGN.md §4).
+ *        discrete geometric conservation law, five-stage Runge-Kutta (docs/theory.md §7).
  *
- * Units (DESIGN.md §2): lengths in chords, density in rho_inf, velocity in a_inf,
+ * Units (docs/theory.md §1): lengths in chords, density in rho_inf, velocity in a_inf,
  * pressure in rho_inf a_inf^2 (p_inf = 1/gamma), time in c/a_inf.
  */
 #ifndef AEROSERV_FLOW_H

@@ -3,7 +3,7 @@
  * @brief Airfoil sections: NACA 4-digit, NACA 64A symmetric, Selig coordinate files.
  *
  * Lengths are in chords; the section runs from the leading edge (x = 0) to the
- * trailing edge (x = 1), y up (DESIGN.md §2).
+ * trailing edge (x = 1), y up (docs/theory.md §1).
  *
  * Threads: distinct sections may be used from distinct threads at once; a section is
  * not changed after create, so its const getters may run concurrently.

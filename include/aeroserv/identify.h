@@ -6,7 +6,7 @@
  *
  * Signals are uniformly sampled, y[k] = y(k dt), k = 0 .. n-1, e.g. the pitch angle
  * alpha(t) of an open-loop run. Time is in the signal's own unit (flow time c/a_inf in
- * the library, DESIGN.md §2); frequencies come out in rad per that unit.
+ * the library, docs/theory.md §1); frequencies come out in rad per that unit.
  *
  * A mode is written y(t) = A exp(-zeta omega t) cos(omega sqrt(1 - zeta^2) t + phi):
  * its discrete pole is z = exp((-zeta omega +/- i omega sqrt(1 - zeta^2)) dt). A real pole

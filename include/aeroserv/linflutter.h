@@ -4,7 +4,7 @@
  *        incompressible unsteady thin-airfoil theory (k method and p-k method).
  *
  * The reference solution for the transonic (Euler) aeroelastic runs: same section
- * parameters (DESIGN.md §2-3), same signs (h positive down, alpha nose-up, beta trailing
+ * parameters (docs/theory.md §1 and §8), same signs (h positive down, alpha nose-up, beta trailing
  * edge down). Time is in units of 1/omega_alpha, speeds are U = U_inf/(b omega_alpha),
  * frequencies omega/omega_alpha, reduced frequency k = omega b/U_inf. The equations and
  * methods are written out in docs/linflutter.md.
@@ -38,7 +38,7 @@ typedef enum aeroserv_linflutter_method {
 /**
  * @brief Typical section for linear flutter. Initialise with aeroserv_linflutter_section_init().
  *
- * Nondimensional as in DESIGN.md §2-3: lengths in semichords b, masses in m, mass matrix
+ * Nondimensional as in docs/theory.md §1 and §8: lengths in semichords b, masses in m, mass matrix
  * M = [[1, x_a, x_b], [x_a, r_a^2, r_b^2 + x_b (c_b - a)], [x_b, r_b^2 + x_b (c_b - a), r_b^2]],
  * stiffness K = diag((w_h/w_a)^2, r_a^2, (w_b/w_a)^2 r_b^2). With n_dof = 2 the flap is
  * locked (beta = 0) and the flap fields are not read.

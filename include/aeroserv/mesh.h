@@ -3,7 +3,7 @@
  * @brief Unstructured 2-D meshes: O-mesh generation, SU2/Gmsh input, median-dual
  *        metrics for the edge-based scheme, quality report, VTU/SU2 output.
  *
- * Lengths in chords (DESIGN.md §2). Node, cell and edge indices are 0-based.
+ * Lengths in chords (docs/theory.md §1). Node, cell and edge indices are 0-based.
  */
 #ifndef AEROSERV_MESH_H
 #define AEROSERV_MESH_H

@@ -1,6 +1,6 @@
 /**
  * @file structure.h
- * @brief The typical section: plunge, pitch and trailing-edge flap (DESIGN.md §3).
+ * @brief The typical section: plunge, pitch and trailing-edge flap (docs/theory.md §8).
  *
  * Coordinates q = (xi = h/b, alpha, beta): plunge positive down in semichords, pitch
  * positive nose-up and flap positive trailing-edge down, in radians. Time is flow time
@@ -54,7 +54,7 @@ typedef struct aeroserv_structure_params {
     size_t error_text_size;     /**< its size */
 } aeroserv_structure_params;
 
-/** @brief Aerodynamic coefficients acting on the section (DESIGN.md §2 signs). */
+/** @brief Aerodynamic coefficients acting on the section (docs/theory.md §1 signs). */
 typedef struct aeroserv_structure_loads {
     double cl;  /**< lift coefficient, positive up */
     double cm;  /**< moment about the elastic axis, positive nose-up, on q c^2 */

@@ -1,5 +1,5 @@
 /* The sampled-data adaptive loop: sensor -> filter -> estimator -> controller -> actuator
- * -> flap, around a borrowed coupled system (DESIGN.md §6, docs/closed-loop.md). */
+ * -> flap, around a borrowed coupled system (docs/closed-loop.md). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>

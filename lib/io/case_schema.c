@@ -3,7 +3,7 @@
  * To add a key, append one line inside its section (keys are written and
  * documented in this order); to add a section, append a SECTION line followed by
  * its keys. Then regenerate docs/cases.md and cases/default.ini (test_io fails
- * until they match; see docs/cases.md). Units follow DESIGN.md §2: lengths in
+ * until they match; see docs/cases.md). Units follow docs/theory.md §1: lengths in
  * chords ("c"), no unit for counts and ratios. */
 #include "io_internal.h"
 
@@ -109,7 +109,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     INT("deform", "sor_sweeps", "1", I, 0, 1000, I, "", "SOR sweeps of the spring sub-mesh per deformer call (the paper: 1)"),
     REAL("deform", "sor_omega", "1.5", X, 0, 2, X, "", "SOR relaxation factor"),
 
-    SECTION("structure", "The typical section of aeroelastic runs (openloop, flutter, linflutter; DESIGN.md section 3): elastic axis at x = (1 + a)/2 c, hinge at (1 + c_beta)/2 c."),
+    SECTION("structure", "The typical section of aeroelastic runs (openloop, flutter, linflutter; docs/theory.md section 8): elastic axis at x = (1 + a)/2 c, hinge at (1 + c_beta)/2 c."),
     INT("structure", "n_dof", "3", I, 2, 3, I, "", "degrees of freedom: 3 = plunge, pitch and elastic flap; 2 = flap locked"),
     REAL("structure", "a", "-0.2", X, -10, 10, X, "b", "elastic axis aft of midchord (pitch axis, moment point of C_m)"),
     REAL("structure", "x_alpha", "0.2", X, -10, 10, X, "b", "static unbalance: centre of mass aft of the elastic axis"),

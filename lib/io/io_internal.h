@@ -29,7 +29,7 @@ typedef struct aeroserv__case_key {
     unsigned char min_kind;  /* AEROSERV__CASE_NONE / _INCL / _EXCL */
     unsigned char max_kind;
     char choices[64];        /* CHOICE only: "a|b|c" */
-    char unit[16];           /* DESIGN.md §2 conventions; "" = none */
+    char unit[16];           /* docs/theory.md §1 conventions; "" = none */
     char doc[160];           /* one line; for a section entry, its description */
 } aeroserv__case_key;
 

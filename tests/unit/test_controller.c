@@ -440,7 +440,7 @@ static void test_state_and_loop(void **state)
 
 /* The adaptive chain on the unstable 4th-order plant: 24 learning samples with a random flap
  * within +-0.8 deg, then engage with the estimate and one Riccati step per sample with the
- * latest estimate (DESIGN.md §6 schedule), beta_max = 4 deg. */
+ * latest estimate (the schedule of docs/closed-loop.md §1), beta_max = 4 deg. */
 static void test_adaptive_loop(void **state)
 {
     (void)state;
