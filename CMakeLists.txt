@@ -130,8 +130,10 @@ add_library(aeroserv::aeroserv ALIAS aeroserv)
 # ---- the aeroserv program ----
 file(GLOB AEROSERV_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/*.c")
 add_executable(aeroserv_app ${AEROSERV_APP_SOURCES})
+# installed, the program finds its library relative to itself: any prefix works
 set_target_properties(aeroserv_app PROPERTIES OUTPUT_NAME aeroserv
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_options(aeroserv_app PRIVATE ${AEROSERV_WARNINGS})
 target_compile_definitions(aeroserv_app PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(aeroserv_app PRIVATE aeroserv ${AEROSERV_LIBM})

@@ -15,13 +15,19 @@ for f in "$prefix/include/aeroserv/aeroserv.h" "$libdir/libaeroserv.a" "$libdir/
 done
 [ -e "$prefix/include/aeroserv/../../lib" ] || true
 if find "$prefix/include" -name '*internal*' | grep -q .; then echo "private header installed"; exit 1; fi
-# 1. pkg-config
+# 0. the installed program runs from this prefix as it is (its RPATH is $ORIGIN/../lib...)
+env -u LD_LIBRARY_PATH "$prefix/bin/aeroserv" version | grep -q "^aeroserv [0-9]" \
+  || { echo "the installed aeroserv does not run from $prefix"; exit 1; }
+# 1. pkg-config, linked as the README says (-Wl,-rpath with pkg-config's libdir): it runs
+#    without LD_LIBRARY_PATH
+export PKG_CONFIG_PATH="$pcdir"
 cc -std=c11 -Wall -Wextra -Werror "$src/consumer.c" -o "$work/consumer_pc" \
-   $(PKG_CONFIG_PATH="$pcdir" pkg-config --cflags --libs aeroserv)
-LD_LIBRARY_PATH="$libdir" "$work/consumer_pc"
-# 2. find_package(aeroserv)
+   $(pkg-config --cflags --libs aeroserv) -Wl,-rpath,"$(pkg-config --variable=libdir aeroserv)"
+env -u LD_LIBRARY_PATH "$work/consumer_pc"
+# 2. find_package(aeroserv): CMake puts the imported library's directory in the build
+#    tree's RPATH
 cmake -S "$src" -B "$work/cmake" -DCMAKE_PREFIX_PATH="$prefix" >"$work/cmake.log"
 cmake --build "$work/cmake" >>"$work/cmake.log"
-LD_LIBRARY_PATH="$libdir" "$work/cmake/consumer_shared"
+env -u LD_LIBRARY_PATH "$work/cmake/consumer_shared"
 "$work/cmake/consumer_static"
 echo "install check passed"
