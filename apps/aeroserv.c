@@ -8,6 +8,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: aeroserv <command> [case.ini] [options]\n"
+            "       (a mesh file, FILE.su2 or FILE.msh, in place of case.ini: the built-in case\n"
+            "       on that mesh, e.g. aeroserv mesh FILE.su2)\n"
             "\n"
             "commands:\n"
             "  mesh       generate or read the mesh of a case; print its quality report;\n"
@@ -21,7 +23,7 @@ static void usage(FILE *f)
             "             openloop_history.csv, history.png, summary.txt (response class)\n"
             "  flutter    flutter boundary in U per Mach number (false position) ([flutter]); write\n"
             "             flutter_results.csv, flutter_runs.csv (resumable), flutter_boundary.png;\n"
-            "             under mpirun the runs are spread over the ranks;\n"
+            "             under mpirun the runs are spread over the ranks one at a time;\n"
             "             --shard i/n: only Mach numbers k (from 0) with k %% n = i - 1, into\n"
             "             *.shard<i>of<n>.csv; --merge: join the shards' runs, write the results\n"
             "  linflutter Theodorsen flutter speed of [structure] (k and p-k); write linflutter.txt,\n"

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,18 +19,34 @@ void app_error(const char *fmt, ...)
     va_end(ap);
 }
 
+/* Whether a path names a mesh file (.su2, .msh), not a case file. */
+static int is_mesh_file(const char *path)
+{
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    if (!dot || strchr(dot, '/')) return 0;
+    return strcasecmp(dot, ".su2") == 0 || strcasecmp(dot, ".msh") == 0;
+}
+
 aeroserv_case *app_load_case(const app_options *o)
 {
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     aeroserv_case_params cp;
     aeroserv_case_params_init(&cp);
-    cp.path = o->case_path;
+    /* a mesh file where the case file goes: the built-in case on that mesh */
+    const int mesh_file = is_mesh_file(o->case_path);
+    cp.path = mesh_file ? NULL : o->case_path;
     cp.error_text = err;
     cp.error_text_size = sizeof err;
     aeroserv_case *c = NULL;
     aeroserv_status st = aeroserv_case_create(&cp, &c);
     if (st != AEROSERV_OK) {
         app_error("%s", err[0] ? err : aeroserv_strerror(st));
+        return NULL;
+    }
+    if (mesh_file && (aeroserv_case_set_string(c, "mesh", "source", "file") != AEROSERV_OK ||
+                      aeroserv_case_set_string(c, "mesh", "file", o->case_path) != AEROSERV_OK)) {
+        app_error("%s: %s", o->case_path, aeroserv_case_last_error(c));
+        aeroserv_case_destroy(c);
         return NULL;
     }
     for (int i = 0; i < o->n_sets; i++) {

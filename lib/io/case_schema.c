@@ -145,7 +145,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     STRING("openloop", "restart", "", "checkpoint file to continue a run from (same case); empty = start afresh"),
 
     SECTION("flutter", "Flutter boundary search in the time domain (aeroserv flutter): bracketing of the reduced velocity per Mach number, shrunk by false position or bisection."),
-    STRING("flutter", "machs", "0.7,0.75,0.8,0.85,0.9", "comma-separated Mach numbers, each in (0, 5)"),
+    STRING("flutter", "machs", "0.7,0.75,0.8,0.85,0.9", "comma-separated Mach numbers, each in (0, 5), at most 64 in one run (more: several runs into other directories)"),
     REAL("flutter", "u_low", "1", X, 0, 1000, I, "", "lower end of the reduced-velocity bracket U = U_inf/(b omega_alpha) (expected stable)"),
     REAL("flutter", "u_high", "6", X, 0, 1000, I, "", "upper end of the bracket (expected unstable; > u_low)"),
     REAL("flutter", "tolerance", "0.01", X, 0, 10, I, "", "stop when (U_unstable - U_stable)/U_stable is at most this (the paper's 1 %)"),

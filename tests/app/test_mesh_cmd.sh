@@ -32,6 +32,13 @@ grep -q "cells              10216 (10216 triangles" "$work/su2.txt" || fail "SU2
 "$exe" mesh --set mesh.source=file --set "mesh.file=$work/su2/mesh.su2" --set output.png=no \
    --output "$work/su2b" > "$work/su2b.txt"
 grep -q "nodes              5233" "$work/su2b.txt" || fail "written SU2 re-read"
+# a mesh file where the case file goes: the built-in case on that mesh (SU2 and Gmsh)
+"$exe" mesh "$shared/mesh_NACA0012_inv.su2" --no-png --output "$work/direct" > "$work/direct.txt" \
+  || fail "aeroserv mesh FILE.su2"
+grep -q "nodes              5233" "$work/direct.txt" || fail "aeroserv mesh FILE.su2: node count"
+"$exe" mesh "$src/tests/data/naca0012_small_v41.msh" --no-png --output "$work/direct2" > "$work/direct2.txt" \
+  || fail "aeroserv mesh FILE.msh"
+grep -q "mesh: read from .*naca0012_small_v41.msh" "$work/direct2.txt" || fail "aeroserv mesh FILE.msh: source"
 
 # overrides change the generated mesh
 "$exe" mesh --set mesh.n_surface=64 --set mesh.n_layers=10 --set mesh.cells=quad --no-png \
