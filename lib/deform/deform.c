@@ -531,8 +531,7 @@ aeroserv_status aeroserv_deformer_get_quality(const aeroserv_deformer *d, double
 {
     if (!d) return AEROSERV_ERR_INVALID_ARG;
     if (!d->have_quality)
-        return aeroserv__fail(&((aeroserv_deformer *)d)->err, AEROSERV_ERR_STATE,
-                              "deformer: no step since create or reset");
+        return AEROSERV_ERR_STATE; /* a const call records no message: const calls may run concurrently */
     if (min_area_ratio) *min_area_ratio = d->min_ratio;
     if (worst_cell) *worst_cell = d->worst_cell;
     return AEROSERV_OK;
@@ -541,10 +540,9 @@ aeroserv_status aeroserv_deformer_get_quality(const aeroserv_deformer *d, double
 aeroserv_status aeroserv_deformer_get_blending(const aeroserv_deformer *d, double *f, size_t n)
 {
     if (!d) return AEROSERV_ERR_INVALID_ARG;
-    if (!f) return aeroserv__fail(&((aeroserv_deformer *)d)->err, AEROSERV_ERR_INVALID_ARG, "deformer: NULL array");
+    if (!f) return AEROSERV_ERR_INVALID_ARG; /* a const call records no message: const calls may run concurrently */
     if (n != d->nn)
-        return aeroserv__fail(&((aeroserv_deformer *)d)->err, AEROSERV_ERR_SIZE_MISMATCH,
-                              "deformer: array of %zu entries given, the mesh has %zu nodes", n, d->nn);
+        return AEROSERV_ERR_SIZE_MISMATCH; /* a const call records no message: const calls may run concurrently */
     memcpy(f, d->f, n * sizeof *f);
     return AEROSERV_OK;
 }

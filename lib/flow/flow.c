@@ -659,8 +659,7 @@ aeroserv_status aeroserv_flow_get_field(const aeroserv_flow *f, aeroserv_field f
 {
     if (!f || !out) return AEROSERV_ERR_INVALID_ARG;
     if (n != f->nn)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
-                              "flow: field array of %zu entries given, %zu needed", n, f->nn);
+        return AEROSERV_ERR_SIZE_MISMATCH; /* a const call records no message: const calls may run concurrently */
     const double g = f->gamma, q = 0.5 * f->mach * f->mach;
     for (size_t i = 0; i < n; i++) {
         double r = f->w[0][i], u = f->w[1][i] / r, v = f->w[2][i] / r;
@@ -678,8 +677,7 @@ aeroserv_status aeroserv_flow_get_field(const aeroserv_flow *f, aeroserv_field f
         case AEROSERV_FIELD_MOMENTUM_Y: val = f->w[2][i]; break;
         case AEROSERV_FIELD_ENERGY: val = f->w[3][i]; break;
         default:
-            return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_INVALID_ARG, "flow: unknown field %d",
-                                  (int)field);
+            return AEROSERV_ERR_INVALID_ARG; /* a const call records no message: const calls may run concurrently */
         }
         out[i] = val;
     }
@@ -690,8 +688,7 @@ aeroserv_status aeroserv_flow_get_grid(const aeroserv_flow *f, double *x, double
 {
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     if (n != f->nn)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
-                              "flow: grid array of %zu entries given, %zu needed", n, f->nn);
+        return AEROSERV_ERR_SIZE_MISMATCH; /* a const call records no message: const calls may run concurrently */
     if (x) memcpy(x, f->x, n * sizeof *x);
     if (y) memcpy(y, f->y, n * sizeof *y);
     return AEROSERV_OK;
@@ -702,10 +699,9 @@ aeroserv_status aeroserv_flow_get_wall_cp(const aeroserv_flow *f, double *x, dou
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     const aeroserv_mesh *m = f->mesh;
     if (!m->wall)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_BAD_MESH, "flow: the wall is not one closed loop");
+        return AEROSERV_ERR_BAD_MESH; /* a const call records no message: const calls may run concurrently */
     if (n != m->nwall)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
-                              "flow: wall array of %zu entries given, %zu needed", n, m->nwall);
+        return AEROSERV_ERR_SIZE_MISMATCH; /* a const call records no message: const calls may run concurrently */
     const double q = 0.5 * f->mach * f->mach;
     for (size_t k = 0; k < n; k++) {
         size_t i = (size_t)m->wall[k];
@@ -743,8 +739,7 @@ aeroserv_status aeroserv_flow_get_state(const aeroserv_flow *f, double *rho, dou
 {
     if (!f) return AEROSERV_ERR_INVALID_ARG;
     if (n != f->nn)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_SIZE_MISMATCH,
-                              "flow: state arrays of %zu entries given, %zu needed", n, f->nn);
+        return AEROSERV_ERR_SIZE_MISMATCH; /* a const call records no message: const calls may run concurrently */
     double *dst[AEROSERV__NV] = {rho, mx, my, e};
     for (int c = 0; c < AEROSERV__NV; c++)
         if (dst[c]) memcpy(dst[c], f->w[c], n * sizeof(double));
@@ -788,7 +783,7 @@ aeroserv_status aeroserv_flow_get_shocks(const aeroserv_flow *f, double *xu, dou
     if (!f || !xu || !xl) return AEROSERV_ERR_INVALID_ARG;
     const aeroserv_mesh *m = f->mesh;
     if (!m->wall || m->nwall < 4)
-        return aeroserv__fail(&((aeroserv_flow *)f)->err, AEROSERV_ERR_BAD_MESH, "flow: the wall is not one closed loop");
+        return AEROSERV_ERR_BAD_MESH; /* a const call records no message: const calls may run concurrently */
     const double g = f->gamma, M2 = f->mach * f->mach, q = 0.5 * M2;
     const double cpstar = 2.0 / (g * M2) * (pow((2.0 + (g - 1.0) * M2) / (g + 1.0), g / (g - 1.0)) - 1.0);
     if (cps) *cps = cpstar;

@@ -918,8 +918,7 @@ aeroserv_status aeroserv_mesh_get_wall_nodes(const aeroserv_mesh *m, int *ids, s
 {
     CHECK_OUT(m, m->nwall, n);
     if (!m->wall)
-        return aeroserv__fail(&((aeroserv_mesh *)m)->err, AEROSERV_ERR_BAD_MESH,
-                              "mesh: the wall is not a single closed loop (%zu wall nodes)", m->nwall);
+        return AEROSERV_ERR_BAD_MESH; /* a const call records no message: const calls may run concurrently */
     if (ids) memcpy(ids, m->wall, n * sizeof *ids);
     return AEROSERV_OK;
 }
@@ -929,8 +928,7 @@ aeroserv_status aeroserv_mesh_get_marker(const aeroserv_mesh *m, size_t index, c
 {
     if (!m) return AEROSERV_ERR_INVALID_ARG;
     if (index >= m->nmark)
-        return aeroserv__fail(&((aeroserv_mesh *)m)->err, AEROSERV_ERR_OUT_OF_RANGE,
-                              "mesh: marker index %zu >= %zu markers", index, m->nmark);
+        return AEROSERV_ERR_OUT_OF_RANGE; /* a const call records no message: const calls may run concurrently */
     if (name) *name = m->markers[index].name;
     if (bc) *bc = m->markers[index].bc;
     if (n_faces) *n_faces = m->markers[index].n_faces;

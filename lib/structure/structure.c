@@ -150,8 +150,7 @@ aeroserv_status aeroserv_structure_get_frequencies(const aeroserv_structure *s, 
     memcpy(B, s->M, sizeof B);
     lapack_int info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'L', n, A, n, B, n, w);
     if (info != 0)
-        return aeroserv__fail(&((aeroserv_structure *)s)->err, AEROSERV_ERR_LAPACK,
-                              "structure: LAPACKE_dsygv failed (info %d)", (int)info);
+        return AEROSERV_ERR_LAPACK; /* a const call records no message: const calls may run concurrently */
     for (int i = 0; i < n; i++) omega[i] = sqrt(w[i]);
     if (modes) memcpy(modes, A, (size_t)(n * n) * sizeof *modes);
     return AEROSERV_OK;

@@ -386,7 +386,8 @@ static void test_bad_input(void **state)
 
     /* getters before a step, and argument checks */
     assert_int_equal(aeroserv_deformer_get_quality(d, NULL, NULL), AEROSERV_ERR_STATE);
-    assert_string_equal(aeroserv_deformer_last_error(d), "deformer: no step since create or reset");
+    /* a const getter records no text (const calls may run concurrently, docs/api.md) */
+    assert_string_equal(aeroserv_deformer_last_error(d), "");
     assert_int_equal(aeroserv_deformer_step(NULL, 0, 0, 0, x, y, nn), AEROSERV_ERR_INVALID_ARG);
     assert_int_equal(aeroserv_deformer_step(d, 0, 0, 0, NULL, y, nn), AEROSERV_ERR_INVALID_ARG);
     assert_string_equal(aeroserv_deformer_last_error(d), "deformer: NULL coordinate array");
@@ -396,8 +397,7 @@ static void test_bad_input(void **state)
              nn);
     assert_string_equal(aeroserv_deformer_last_error(d), want);
     assert_int_equal(aeroserv_deformer_get_blending(d, x, nn + 1), AEROSERV_ERR_SIZE_MISMATCH);
-    snprintf(want, sizeof want, "deformer: array of %zu entries given, the mesh has %zu nodes", nn + 1, nn);
-    assert_string_equal(aeroserv_deformer_last_error(d), want);
+    assert_string_equal(aeroserv_deformer_last_error(d), want); /* unchanged by the const getter */
     assert_int_equal(aeroserv_deformer_step(d, NAN, 0, 0, x, y, nn), AEROSERV_ERR_OUT_OF_RANGE);
     assert_string_equal(aeroserv_deformer_last_error(d), "deformer: motion alpha = nan, h = 0, beta = 0: not finite");
     assert_int_equal(aeroserv_deformer_solve_springs(d, 0.1, 0.0, 10, NULL), AEROSERV_ERR_OUT_OF_RANGE);
