@@ -66,11 +66,9 @@ struct aeroserv_flow {
     double *x0, *y0;                 /* grid at the start of the step */
     double *xs, *ys;                 /* scratch grid for the motion callback */
     double *enx, *eny;               /* edge normals used by the residual */
-    double *enx_s, *eny_s;           /* static normals of the initial grid */
     double *se;                      /* swept area per edge in the current stage (i -> j) */
-    double *vol, *vol0, *vol_s;      /* dual areas: current, step start, initial grid */
+    double *vol, *vol0;              /* dual areas: current, step start */
     aeroserv__bnodes wall, far;
-    double *wall_nx_s, *wall_ny_s, *far_nx_s, *far_ny_s;
     int moving;                      /* grid differs from the initial one */
     /* dual time stepping: previous time level and the areas swept over the previous step */
     double *wm1[AEROSERV__NV];       /* w^{n-1} */
@@ -89,8 +87,6 @@ struct aeroserv_flow {
     int *cell_order;                 /* cells in schedule order */
     aeroserv__sched esched, csched, nsched; /* edges, cells (positions in cell_order), nodes */
     /* loads */
-    int *wall_order;
-    size_t nwall_order;
     unsigned char *flap_face;        /* per boundary face: wall face aft of the hinge */
     /* Newton-Krylov inner solver (newton.c), allocated on first use */
     struct aeroserv__nk *nk;
