@@ -192,6 +192,13 @@ if(AEROSERV_DOXYGEN)
     COMMENT "API reference in ${AEROSERV_DOCS_OUT}/html" VERBATIM)
 endif()
 
+# the documentation beside the library: the Markdown pages and their figures always, the
+# Doxygen API reference when it was built (cmake --build build --target docs) before
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
+if(AEROSERV_DOXYGEN)
+  install(DIRECTORY ${AEROSERV_DOCS_OUT}/html/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/api OPTIONAL)
+endif()
+
 add_subdirectory(bench)
 add_subdirectory(validation)
 

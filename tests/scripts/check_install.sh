@@ -13,7 +13,8 @@ for f in "$prefix/include/aeroserv/aeroserv.h" "$libdir/libaeroserv.a" "$libdir/
          "$libdir/cmake/aeroserv/aeroservConfig.cmake"; do
   [ -e "$f" ] || { echo "not installed: $f"; exit 1; }
 done
-[ -e "$prefix/include/aeroserv/../../lib" ] || true
+[ -s "$prefix/share/doc/aeroserv/api.md" ] && [ -s "$prefix/share/doc/aeroserv/theory.md" ] \
+  || { echo "documentation not installed in $prefix/share/doc/aeroserv"; exit 1; }
 if find "$prefix/include" -name '*internal*' | grep -q .; then echo "private header installed"; exit 1; fi
 # 0. the installed program runs from this prefix as it is (its RPATH is $ORIGIN/../lib...)
 env -u LD_LIBRARY_PATH "$prefix/bin/aeroserv" version | grep -q "^aeroserv [0-9]" \
