@@ -42,9 +42,13 @@ typedef struct aeroserv_coupled_params {
     aeroserv_deformer *deformer; /**< deformer of the flow's mesh (borrowed) */
     int scheme;                  /**< AEROSERV_COUPLED_EXPLICIT (default) or AEROSERV_COUPLED_DUAL */
     double dt;                   /**< time step, flow time c/a_inf, > 0 (required) */
-    double pivot_x;              /**< elastic axis in the undeformed grid, chords (default 0.4, a = -0.2) */
+    double pivot_x;              /**< elastic axis in the undeformed grid, chords (default 0.4, a = -0.2).
+                                      Must be the deformer's pivot (create refuses another, naming
+                                      both); create sets the flow's moment point to it, overriding
+                                      aeroserv_flow_params.moment_x, so C_m is about the elastic axis */
     double pivot_y;              /**< (default 0) */
-    double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75) */
+    double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75). Must be the
+                                      deformer's hinge; create sets the flow's hinge to it (C_h) */
     double hinge_y;              /**< (default 0) */
     int dual_max_inner;          /**< dual: inner iterations at most (default 100) */
     double dual_orders;          /**< dual: inner residual drop, orders (default 2) */
@@ -69,6 +73,11 @@ typedef struct aeroserv_coupled_report {
  *         without the asked residual drop (0 for the explicit scheme). @since 0.3 */
 AEROSERV_API long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c);
 
+/** @brief Whether the last step's inner iterations reached dual_orders (1; also for the
+ *         explicit scheme, which has none, and before the first step) or stopped at
+ *         dual_max_inner short of it (0). @param[in] c handle (NULL: 0). @since 0.3 */
+AEROSERV_API int aeroserv_coupled_last_step_converged(const aeroserv_coupled *c);
+
 /** @brief Defaults. @param[out] p parameters. @since 0.1 */
 AEROSERV_API void aeroserv_coupled_params_init(aeroserv_coupled_params *p);
 
@@ -77,7 +86,9 @@ AEROSERV_API void aeroserv_coupled_params_init(aeroserv_coupled_params *p);
  *        q = 0 and the grid is put there.
  * @param[in] p parameters. @param[out] out new handle, NULL on failure.
  * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (a missing handle); AEROSERV_ERR_OUT_OF_RANGE
- *         (dt, scheme); a failure of the deformer; AEROSERV_ERR_NO_MEMORY.
+ *         (dt, scheme; or handles that disagree: the flow's Mach number against the one the
+ *         structure was made for, the pivot or hinge against the deformer's, each message
+ *         naming both values); a failure of the deformer; AEROSERV_ERR_NO_MEMORY.
  * @since 0.1
  */
 AEROSERV_API aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aeroserv_coupled **out);

@@ -193,6 +193,16 @@ AEROSERV_API aeroserv_status aeroserv_deformer_get_blending(const aeroserv_defor
 AEROSERV_API aeroserv_status aeroserv_deformer_get_submesh_size(const aeroserv_deformer *d,
                                                                 size_t *n_nodes);
 
+/**
+ * @brief The pivot (elastic axis) and hinge the deformer was created with, chords.
+ * @param[in]  d deformer.
+ * @param[out] pivot_x, pivot_y, hinge_x, hinge_y the points (each may be NULL).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL deformer).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_deformer_get_points(const aeroserv_deformer *d, double *pivot_x,
+                                                          double *pivot_y, double *hinge_x, double *hinge_y);
+
 #ifdef __cplusplus
 }
 #endif

@@ -90,6 +90,10 @@ AEROSERV_API int aeroserv_structure_get_ndof(const aeroserv_structure *s);
 /** @brief omega_alpha in flow-time units, 2 M / U. @param[in] s the model. @since 0.1 */
 AEROSERV_API double aeroserv_structure_get_omega_alpha(const aeroserv_structure *s);
 
+/** @brief The freestream Mach number the model was created for (its omega_alpha = 2 M / U).
+ *  @param[in] s the model. @return M; 0 for NULL. @since 0.3 */
+AEROSERV_API double aeroserv_structure_get_mach(const aeroserv_structure *s);
+
 /**
  * @brief Natural frequencies (in units of omega_alpha, ascending) and mass-normalised mode
  *        shapes of the undamped section in vacuum (LAPACKE_dsygv on K phi = lambda M phi).

@@ -27,6 +27,8 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
 
 long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c) { return c ? c->unconverged : 0; }
 
+int aeroserv_coupled_last_step_converged(const aeroserv_coupled *c) { return c && !c->last_unconverged; }
+
 void aeroserv_coupled_destroy(aeroserv_coupled *c) { free(c); }
 
 const char *aeroserv_coupled_last_error(const aeroserv_coupled *c) { return c ? c->err.text : ""; }
@@ -105,6 +107,33 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
         st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE, "coupled: dual_scheme = %d, dual_cfl = %g: out of range",
                             p->dual_scheme, p->dual_cfl);
         goto fail;
+    }
+    /* what the three handles must agree on, each given to two of them */
+    {
+        const double mf = p->flow->mach, ms = aeroserv_structure_get_mach(p->structure);
+        if (fabs(mf - ms) > 1e-12 * fmax(1.0, fabs(mf))) {
+            st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE,
+                                "coupled: the flow is at mach = %.15g, the structure was made for mach = %.15g "
+                                "(its omega_alpha = 2 M / U): give both the same Mach number",
+                                mf, ms);
+            goto fail;
+        }
+        double dpx = 0, dpy = 0, dhx = 0, dhy = 0;
+        aeroserv_deformer_get_points(p->deformer, &dpx, &dpy, &dhx, &dhy);
+        if (fabs(dpx - p->pivot_x) > 1e-12 || fabs(dpy - p->pivot_y) > 1e-12) {
+            st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE,
+                                "coupled: pivot_x = %.15g, pivot_y = %.15g (the elastic axis), but the deformer "
+                                "pivots about (%.15g, %.15g): give both the same point",
+                                p->pivot_x, p->pivot_y, dpx, dpy);
+            goto fail;
+        }
+        if (fabs(dhx - p->hinge_x) > 1e-12 || fabs(dhy - p->hinge_y) > 1e-12) {
+            st = aeroserv__fail(&e, AEROSERV_ERR_OUT_OF_RANGE,
+                                "coupled: hinge_x = %.15g, hinge_y = %.15g, but the deformer's hinge is (%.15g, "
+                                "%.15g): give both the same point",
+                                p->hinge_x, p->hinge_y, dhx, dhy);
+            goto fail;
+        }
     }
     aeroserv_coupled *c = calloc(1, sizeof *c);
     if (!c) {
@@ -288,6 +317,7 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         c->rep.inner = r.inner;
         c->rep.inner_orders = r.orders;
+        c->last_unconverged = !r.converged;
         if (!r.converged) c->unconverged++;
         loads_of(c->flow, &sl);
         st = bdf_correct(c, &sl);

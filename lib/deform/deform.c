@@ -547,6 +547,17 @@ aeroserv_status aeroserv_deformer_get_blending(const aeroserv_deformer *d, doubl
     return AEROSERV_OK;
 }
 
+aeroserv_status aeroserv_deformer_get_points(const aeroserv_deformer *d, double *pivot_x, double *pivot_y,
+                                             double *hinge_x, double *hinge_y)
+{
+    if (!d) return AEROSERV_ERR_INVALID_ARG;
+    if (pivot_x) *pivot_x = d->pivot_x;
+    if (pivot_y) *pivot_y = d->pivot_y;
+    if (hinge_x) *hinge_x = d->hinge_x;
+    if (hinge_y) *hinge_y = d->hinge_y;
+    return AEROSERV_OK;
+}
+
 aeroserv_status aeroserv_deformer_get_submesh_size(const aeroserv_deformer *d, size_t *n_nodes)
 {
     if (!d || !n_nodes) return AEROSERV_ERR_INVALID_ARG;

@@ -47,6 +47,8 @@ int aeroserv_structure_get_ndof(const aeroserv_structure *s) { return s ? s->n :
 
 double aeroserv_structure_get_omega_alpha(const aeroserv_structure *s) { return s ? s->wa : 0.0; }
 
+double aeroserv_structure_get_mach(const aeroserv_structure *s) { return s ? s->p.mach : 0.0; }
+
 #define RANGE(cond, fmt, ...)                                                       \
     do {                                                                            \
         if (!(cond)) {                                                              \

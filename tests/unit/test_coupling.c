@@ -106,6 +106,48 @@ static void test_bad_input(void **state)
     cp.dt = 0;
     assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_ERR_OUT_OF_RANGE);
     assert_string_equal(err, "coupled: dt = 0: must be > 0");
+    /* handles that disagree: refused, naming both values */
+    cp.dt = 0.1;
+    cp.pivot_x = 0.25;
+    assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_string_equal(err, "coupled: pivot_x = 0.25, pivot_y = 0 (the elastic axis), but the deformer pivots about "
+                             "(0.4, 0): give both the same point");
+    cp.pivot_x = 0.4;
+    cp.hinge_x = 0.8;
+    assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_string_equal(err, "coupled: hinge_x = 0.8, hinge_y = 0, but the deformer's hinge is (0.75, 0): give both the "
+                             "same point");
+    cp.hinge_x = 0.75;
+    {
+        aeroserv_structure_params sp;
+        aeroserv_structure_params_init(&sp);
+        sp.n_dof = 2;
+        sp.mach = 0.8;
+        sp.u_reduced = 3.0;
+        aeroserv_structure *s08 = NULL;
+        assert_int_equal(aeroserv_structure_create(&sp, &s08), AEROSERV_OK);
+        cp.structure = s08;
+        assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_ERR_OUT_OF_RANGE);
+        assert_string_equal(err, "coupled: the flow is at mach = 0.5, the structure was made for mach = 0.8 (its "
+                                 "omega_alpha = 2 M / U): give both the same Mach number");
+        assert_null(c);
+        aeroserv_structure_destroy(s08);
+        cp.structure = r.s;
+    }
+    assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_OK); /* agreeing: accepted */
+    aeroserv_coupled_destroy(c);
+    c = NULL;
+    /* a dual step stopped at its cap says so */
+    cp.scheme = AEROSERV_COUPLED_DUAL;
+    cp.dual_max_inner = 1;
+    cp.dual_orders = 8;
+    assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_last_step_converged(c), 1);
+    assert_int_equal(aeroserv_coupled_step(c), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_last_step_converged(c), 0);
+    assert_int_equal(aeroserv_coupled_get_unconverged(c), 1);
+    aeroserv_coupled_destroy(c);
+    c = NULL;
     double q[2] = {NAN, 0}, qd[2] = {0, 0};
     assert_int_equal(aeroserv_coupled_set_state(r.c, q, qd), AEROSERV_ERR_OUT_OF_RANGE);
     assert_string_equal(aeroserv_coupled_last_error(r.c), "coupled: state component 0 not finite");
