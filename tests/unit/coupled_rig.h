@@ -23,6 +23,7 @@ typedef struct rig_spec {
     double steps_per_period;    /* of the pitch period 2 pi / omega_alpha */
     int dual_max_inner;         /* 0: default */
     double dual_orders;         /* 0: default */
+    int dual_scheme;            /* 0: default (LU-SGS); AEROSERV_STEADY_NEWTON */
 } rig_spec;
 
 typedef struct rig {
@@ -134,6 +135,7 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     cp.pivot_x = 0.4;
     if (p->dual_max_inner > 0) cp.dual_max_inner = p->dual_max_inner;
     if (p->dual_orders > 0) cp.dual_orders = p->dual_orders;
+    if (p->dual_scheme) cp.dual_scheme = p->dual_scheme;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }
 

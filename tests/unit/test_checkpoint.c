@@ -33,7 +33,7 @@ typedef struct app_blob {
 /* A coarse NACA 0012 system at M 0.5. dt <= 0: explicit dt from the stable step of the
  * (steady) flow, dual dt from period / 40. steady = 0 leaves the flow at free stream (the
  * restart side: everything is overwritten by the checkpoint, which this checks too). */
-static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, double dt)
+static void rig_make_inner(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme)
 {
     rig_spec p;
     rig_spec_init(&p);
@@ -46,7 +46,13 @@ static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, do
     p.dt = dt;
     p.steps_per_period = scheme == AEROSERV_COUPLED_DUAL ? 40 : 0;
     p.dual_max_inner = 20;
+    p.dual_scheme = dual_scheme;
     rig_make_spec(r, &p);
+}
+
+static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, double dt)
+{
+    rig_make_inner(r, scheme, ndof, n_surface, steady, dt, 0);
 }
 
 
@@ -189,7 +195,7 @@ static uint64_t le64(const unsigned char *p)
 
 /* ---- bit-for-bit restart --------------------------------------------------- */
 
-static void restart_case(int scheme, int ndof)
+static void restart_case_inner(int scheme, int ndof, int dual_scheme)
 {
     tmpdir dir;
     dir_make(&dir);
@@ -198,7 +204,7 @@ static void restart_case(int scheme, int ndof)
 
     /* reference: 12 steps, checkpoint after step 6 */
     rig a;
-    rig_make(&a, scheme, ndof, 48, 1, 0);
+    rig_make_inner(&a, scheme, ndof, 48, 1, 0, dual_scheme);
     kick(&a);
     app_blob blob;
     memset(&blob, 0, sizeof blob);
@@ -232,7 +238,7 @@ static void restart_case(int scheme, int ndof)
 
     /* restart: a fresh system (flow left at free stream) with the dt of the file */
     rig b;
-    rig_make(&b, scheme, ndof, 48, 0, info.dt);
+    rig_make_inner(&b, scheme, ndof, 48, 0, info.dt, dual_scheme);
     app_blob got;
     memset(&got, 0, sizeof got);
     size_t got_size = 0;
@@ -249,9 +255,10 @@ static void restart_case(int scheme, int ndof)
     while (got.counter < N_STEPS) app_step(&b, &got);
     snapshot again;
     snap_take(&b, &again);
-    print_message("%s %d-DOF: %zu nodes, dt %.6g, restart at step %d -> step %ld: h/b %.9g, alpha %.9g, "
+    print_message("%s%s %d-DOF: %zu nodes, dt %.6g, restart at step %d -> step %ld: h/b %.9g, alpha %.9g, "
                   "beta %.9g: %s\n",
-                  scheme == AEROSERV_COUPLED_DUAL ? "dual" : "explicit", ndof, b.nn, b.dt, CKP_STEP, again.rep.step,
+                  scheme == AEROSERV_COUPLED_DUAL ? "dual" : "explicit",
+                  dual_scheme == AEROSERV_STEADY_NEWTON ? " (Newton-Krylov)" : "", ndof, b.nn, b.dt, CKP_STEP, again.rep.step,
                   again.q[0], again.q[1], again.flap,
                   snap_same(&ref, &again, b.nn) ? "identical bit for bit" : "DIFFERENT");
     assert_true(ref.rep.step == N_STEPS && again.rep.step == N_STEPS);
@@ -266,6 +273,17 @@ static void restart_case(int scheme, int ndof)
     snap_free(&again);
     rig_free(&b);
     assert_int_equal(dir_remove(&dir), 1); /* no temporary left behind */
+}
+
+static void restart_case(int scheme, int ndof)
+{
+    restart_case_inner(scheme, ndof, 0);
+}
+
+static void test_restart_dual_newton_2dof(void **state)
+{
+    (void)state;
+    restart_case_inner(AEROSERV_COUPLED_DUAL, 2, AEROSERV_STEADY_NEWTON);
 }
 
 static void test_restart_explicit_2dof(void **state)
@@ -483,6 +501,7 @@ int main(void)
         cmocka_unit_test(test_restart_explicit_2dof),
         cmocka_unit_test(test_restart_dual_2dof),
         cmocka_unit_test(test_restart_dual_3dof),
+        cmocka_unit_test(test_restart_dual_newton_2dof),
         cmocka_unit_test(test_restart_explicit_3dof),
         cmocka_unit_test(test_refusals),
     };
