@@ -57,6 +57,7 @@ typedef struct cl_result {
     long unconverged;              /* dual steps whose inner iterations stopped at the cap */
     double wall_s;
     long restart_step;             /* flow steps restored from the checkpoint; -1: a fresh start */
+    aeroserv_adaptive_envelope env; /* the pitch envelope and verdict of the record */
 } cl_result;
 
 /* The application blob of a closedloop checkpoint (after the loop's own state): a tag
@@ -400,6 +401,8 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     r->nw = aeroserv_adaptive_get_step_count(ad);
     for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
     for (long i = 0; i < r->nw; i++) aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
+    r->env.struct_size = sizeof r->env;
+    aeroserv_adaptive_get_envelope(ad, &r->env);
 out:
     aeroserv_adaptive_destroy(ad);
     aeroserv_coupled_destroy(cpl);
@@ -473,58 +476,14 @@ static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, con
     return out_close(&f);
 }
 
-/* Pitch envelope of a run around the disturbance instant td. */
-typedef struct cl_env {
-    int have_dist;       /* the disturbance was reached */
-    double before;       /* max |alpha| over the pitch period before the disturbance, rad */
-    double peak;         /* over the first pitch period after it */
-    double end;          /* over the last pitch period of the run */
-    double t_half;       /* pitch periods from the disturbance until |alpha| stays below peak/2; < 0 never */
-    double beta_peak;    /* max |beta| */
-    long saturated;      /* samples whose command was limited */
-    long at_limit;       /* samples with the flap at +-beta_max */
-} cl_env;
-
-static void envelope(const cl_cfg *g, const cl_result *r, cl_env *e)
-{
-    memset(e, 0, sizeof *e);
-    e->t_half = -1;
-    const long kd = g->ap.disturbance_sample;
-    const double P = g->period;
-    double td = 0;
-    e->have_dist = kd < r->ns && g->ap.disturbance != AEROSERV_ADAPTIVE_DISTURB_NONE;
-    if (kd < r->ns) td = r->s[kd].t;
-    else if (r->nw) td = r->w[r->nw - 1].t;
-    const double tend = r->nw ? r->w[r->nw - 1].t : 0;
-    for (long i = 0; i < r->nw; i++) {
-        const double t = r->w[i].t, a = fabs(r->w[i].alpha);
-        if (t <= td && t > td - P) e->before = fmax(e->before, a);
-        if (t > td && t <= td + P) e->peak = fmax(e->peak, a);
-        if (t > tend - P) e->end = fmax(e->end, a);
-        e->beta_peak = fmax(e->beta_peak, fabs(r->w[i].beta));
-    }
-    for (long k = 0; k < r->ns; k++) {
-        e->saturated += r->s[k].saturated;
-        e->at_limit += fabs(r->s[k].beta) >= g->ap.beta_max * (1 - 1e-12);
-    }
-    if (e->have_dist && e->peak > 0) {
-        /* last step above peak/2: the envelope stays below it afterwards */
-        long last = -1;
-        for (long i = 0; i < r->nw; i++)
-            if (r->w[i].t > td && fabs(r->w[i].alpha) > 0.5 * e->peak) last = i;
-        if (last >= 0 && last + 1 < r->nw && tend - r->w[last].t >= P) e->t_half = (r->w[last].t - td) / P;
-    }
-}
-
-enum { CL_SUPPRESSED, CL_NOT_SUPPRESSED, CL_UNDECIDED_EARLY, CL_UNDECIDED_SHORT, CL_FAILED };
-
-static int verdict_code(const cl_cfg *g, const cl_result *r, const cl_env *e)
-{
-    if (!e->have_dist) return CL_UNDECIDED_EARLY;
-    const double td = r->s[g->ap.disturbance_sample].t, tend = r->w[r->nw - 1].t;
-    if (tend - td < 2 * g->period) return CL_UNDECIDED_SHORT;
-    return e->t_half >= 0 && e->end <= 0.5 * e->peak ? CL_SUPPRESSED : CL_NOT_SUPPRESSED;
-}
+/* The verdicts: the library's, and a run that a failed step stopped. */
+enum {
+    CL_SUPPRESSED = AEROSERV_ADAPTIVE_SUPPRESSED,
+    CL_NOT_SUPPRESSED = AEROSERV_ADAPTIVE_NOT_SUPPRESSED,
+    CL_UNDECIDED_EARLY = AEROSERV_ADAPTIVE_UNDECIDED_EARLY,
+    CL_UNDECIDED_SHORT = AEROSERV_ADAPTIVE_UNDECIDED_SHORT,
+    CL_FAILED = 4
+};
 
 static const char *verdict_text(int v)
 {
@@ -542,11 +501,6 @@ static const char *verdict_short(int v)
     return v == CL_SUPPRESSED ? "suppressed" : v == CL_NOT_SUPPRESSED ? "not suppressed" : v == CL_FAILED ? "failed" : "undecided";
 }
 
-/* "suppressed", "not suppressed", or "undecided (...)". */
-static const char *verdict(const cl_cfg *g, const cl_result *r, const cl_env *e)
-{
-    return verdict_text(verdict_code(g, r, e));
-}
 
 static int write_plot(const char *dir, const char *name, int open)
 {
@@ -636,9 +590,7 @@ static const char *dual_name(const cl_cfg *g)
 static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl_cfg *g, const cl_result *r,
                          const cl_result *op, const cl_paths *pp)
 {
-    cl_env ec, eo;
-    envelope(g, r, &ec);
-    if (op) envelope(g, op, &eo);
+    const aeroserv_adaptive_envelope ec = r->env, eo = op ? op->env : r->env;
     long engaged_at = -1;
     for (long k = 0; k < r->ns; k++)
         if (r->s[k].phase == AEROSERV_ADAPTIVE_ENGAGED) {
@@ -675,17 +627,17 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
     char th[32];
     if (ec.t_half >= 0) snprintf(th, sizeof th, "%.2f", ec.t_half);
     else snprintf(th, sizeof th, "not halved");
-    ADD("  closed loop    %18.4f  %18.4f  %11.4f  %s\n", ec.before / DEG, ec.peak / DEG, ec.end / DEG, th);
+    ADD("  closed loop    %18.4f  %18.4f  %11.4f  %s\n", ec.before / DEG, ec.first_after / DEG, ec.last / DEG, th);
     if (op) {
         if (eo.t_half >= 0) snprintf(th, sizeof th, "%.2f", eo.t_half);
         else snprintf(th, sizeof th, "not halved");
-        ADD("  open loop      %18.4f  %18.4f  %11.4f  %s%s\n", eo.before / DEG, eo.peak / DEG, eo.end / DEG, th,
+        ADD("  open loop      %18.4f  %18.4f  %11.4f  %s%s\n", eo.before / DEG, eo.first_after / DEG, eo.last / DEG, th,
             op->status == AEROSERV_OK ? "" : " (STOPPED)");
     }
     ADD("  flap           peak |beta| %.4f deg; command limited at %ld of %ld samples; flap at the limit at %ld\n",
         ec.beta_peak / DEG, ec.saturated, r->ns, ec.at_limit);
-    ADD("  verdict        %s\n", verdict(g, r, &ec));
-    if (op) ADD("  open loop      %s\n", verdict(g, op, &eo));
+    ADD("  verdict        %s\n", verdict_text(ec.verdict));
+    if (op) ADD("  open loop      %s\n", verdict_text(eo.verdict));
 }
 
 /* ---- ensembles (--seeds N): one run per learning-excitation seed, spread over ranks ---- */
@@ -726,13 +678,12 @@ static int period_envelope(const cl_cfg *g, const cl_result *r, long *n, double 
 static int seed_from_result(const cl_cfg *g, const cl_result *r, cl_seed *e)
 {
     memset(e, 0, sizeof *e);
-    cl_env v;
-    envelope(g, r, &v);
+    const aeroserv_adaptive_envelope v = r->env;
     e->seed = (long)g->ap.seed;
-    e->verdict = r->status == AEROSERV_OK ? verdict_code(g, r, &v) : CL_FAILED;
+    e->verdict = r->status == AEROSERV_OK ? v.verdict : CL_FAILED;
     e->before = v.before;
-    e->peak = v.peak;
-    e->end = v.end;
+    e->peak = v.first_after;
+    e->end = v.last;
     e->t_half = v.t_half;
     e->beta_peak = v.beta_peak;
     e->unconverged = r->unconverged;

@@ -138,6 +138,14 @@ int main(int argc, char **argv)
         printf("sample %3ld  %-9s %+11.4e  %+10.4f  %+8.4f  %+9.4f%s\n", r.k, phases[r.phase], r.y_filtered,
                r.command / DEG, r.beta / DEG, r.alpha / DEG, r.disturbed ? "  <- disturbance" : "");
     }
+    /* the library's verdict on the pitch envelope */
+    aeroserv_adaptive_envelope env;
+    env.struct_size = sizeof env;
+    if (check(aeroserv_adaptive_get_envelope(loop, &env), "envelope", aeroserv_adaptive_last_error(loop))) goto out;
+    static const char *verdicts[] = {"suppressed", "not suppressed", "undecided (before the disturbance)",
+                                     "undecided (too short after the disturbance)"};
+    printf("pitch amplitude: %.4f deg before the disturbance, %.4f in the period after, %.4f in the last: %s\n",
+           env.before / DEG, env.first_after / DEG, env.last / DEG, verdicts[env.verdict]);
     rc = 0;
 out:
     aeroserv_adaptive_destroy(loop); /* dependants first */

@@ -321,6 +321,43 @@ AEROSERV_API aeroserv_status aeroserv_adaptive_get_sample(const aeroserv_adaptiv
 AEROSERV_API aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, long i,
                                                                aeroserv_adaptive_step_record *rec);
 
+/** @brief The verdict of a closed (or open) loop on its pitch envelope. */
+typedef enum aeroserv_adaptive_verdict {
+    AEROSERV_ADAPTIVE_SUPPRESSED = 0,     /**< the envelope halved after the disturbance and stays below half */
+    AEROSERV_ADAPTIVE_NOT_SUPPRESSED = 1, /**< it did not */
+    AEROSERV_ADAPTIVE_UNDECIDED_EARLY = 2, /**< the record ends before the disturbance (or there is none) */
+    AEROSERV_ADAPTIVE_UNDECIDED_SHORT = 3  /**< it ends less than 2 pitch periods after the disturbance */
+} aeroserv_adaptive_verdict;
+
+/** @brief The pitch envelope of a loop's record around its disturbance. */
+typedef struct aeroserv_adaptive_envelope {
+    size_t struct_size;  /**< set by the caller to sizeof; the library writes only fields inside it */
+    int verdict;         /**< aeroserv_adaptive_verdict */
+    double period;       /**< the pitch period 2 pi / omega_alpha, flow time */
+    double before;       /**< max |alpha| over the pitch period before the disturbance, rad */
+    double first_after;  /**< max |alpha| over the first pitch period after it, rad */
+    double last;         /**< max |alpha| over the last pitch period of the record, rad */
+    double t_half;       /**< pitch periods from the disturbance until |alpha| stays below first_after / 2 for
+                              at least one period to the end of the record; < 0: never */
+    double beta_peak;    /**< max |beta| over the record, rad */
+    long saturated;      /**< samples whose command was limited to +-beta_max */
+    long at_limit;       /**< samples with the flap at +-beta_max */
+} aeroserv_adaptive_envelope;
+
+/**
+ * @brief The pitch envelope of the record so far and its verdict (docs/closed-loop.md §4):
+ *        **suppressed** when the envelope halved after the disturbance (t_half >= 0) and the
+ *        last period is below half the first period after it; **not suppressed** otherwise;
+ *        undecided when the record ends before the disturbance or less than two pitch periods
+ *        after it. The same call judges the open loop (open_loop = 1).
+ * @param[in]  a the loop.
+ * @param[out] e the envelope (set e->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer, struct_size too small).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_get_envelope(const aeroserv_adaptive *a,
+                                                            aeroserv_adaptive_envelope *e);
+
 /**
  * @brief Write a checkpoint of the loop and its coupled system: the coupled checkpoint of
  *        aeroserv_checkpoint_write() (flow, grid, deformer, structure) whose user blob is

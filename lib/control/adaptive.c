@@ -50,6 +50,50 @@ struct aeroserv_adaptive {
     double *part;                /* checkpoint: one part's state (the longest of the four) */
 };
 
+aeroserv_status aeroserv_adaptive_get_envelope(const aeroserv_adaptive *a, aeroserv_adaptive_envelope *out)
+{
+    if (!a || !out || out->struct_size < offsetof(aeroserv_adaptive_envelope, at_limit) + sizeof(long))
+        return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_adaptive_envelope e;
+    memset(&e, 0, sizeof e);
+    e.struct_size = out->struct_size;
+    e.t_half = -1;
+    const double P = 2 * PI / a->omega_alpha;
+    e.period = P;
+    const long kd = a->p.disturbance_sample, ns = a->nsample, nw = a->nstep;
+    const aeroserv_adaptive_step_record *w = a->steps;
+    const int have_dist = kd < ns && a->p.disturbance != AEROSERV_ADAPTIVE_DISTURB_NONE;
+    double td = 0;
+    if (kd < ns) td = a->samples[kd].t;
+    else if (nw) td = w[nw - 1].t;
+    const double tend = nw ? w[nw - 1].t : 0;
+    for (long i = 0; i < nw; i++) {
+        const double t = w[i].t, al = fabs(w[i].alpha);
+        if (t <= td && t > td - P) e.before = fmax(e.before, al);
+        if (t > td && t <= td + P) e.first_after = fmax(e.first_after, al);
+        if (t > tend - P) e.last = fmax(e.last, al);
+        e.beta_peak = fmax(e.beta_peak, fabs(w[i].beta));
+    }
+    for (long k = 0; k < ns; k++) {
+        e.saturated += a->samples[k].saturated;
+        e.at_limit += fabs(a->samples[k].beta) >= a->p.beta_max * (1 - 1e-12);
+    }
+    if (have_dist && e.first_after > 0) {
+        /* the last step above first_after / 2: the envelope stays below it afterwards */
+        long last = -1;
+        for (long i = 0; i < nw; i++)
+            if (w[i].t > td && fabs(w[i].alpha) > 0.5 * e.first_after) last = i;
+        if (last >= 0 && last + 1 < nw && tend - w[last].t >= P) e.t_half = (w[last].t - td) / P;
+    }
+    if (!have_dist) e.verdict = AEROSERV_ADAPTIVE_UNDECIDED_EARLY;
+    else if (tend - td < 2 * P) e.verdict = AEROSERV_ADAPTIVE_UNDECIDED_SHORT;
+    else
+        e.verdict = e.t_half >= 0 && e.last <= 0.5 * e.first_after ? AEROSERV_ADAPTIVE_SUPPRESSED
+                                                                   : AEROSERV_ADAPTIVE_NOT_SUPPRESSED;
+    memcpy(out, &e, out->struct_size < sizeof e ? out->struct_size : sizeof e);
+    return AEROSERV_OK;
+}
+
 void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p)
 {
     if (!p) return;

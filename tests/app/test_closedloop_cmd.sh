@@ -167,5 +167,8 @@ if [ -x "$ex" ]; then
   "$ex" 30 2 > "$work/ex.txt" || fail "example exit status"
   grep -q "^sample  29" "$work/ex.txt" || { cat "$work/ex.txt"; fail "example output"; }
   grep -q "engaged" "$work/ex.txt" || fail "example: no engagement"
+  # the library's verdict: 30 samples end before the disturbance (sample 72)
+  grep -q "^pitch amplitude: .* in the last: undecided (before the disturbance)$" "$work/ex.txt" \
+    || { tail -2 "$work/ex.txt"; fail "example: verdict"; }
 fi
 echo "aeroserv closedloop tests passed"
