@@ -14,7 +14,6 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 #define MAX_SNAPSHOTS 64
-#define MAX_STEPS 20000000L
 
 /* ---- the section and the coupled system of a case --------------------------------- */
 
@@ -174,146 +173,28 @@ const char *ol_kind_name(aeroserv_response_kind k)
 
 int ol_unstable(const ol_run *r)
 {
-    switch (r->kind) {
-    case AEROSERV_RESPONSE_DECAYING: return 0;
-    case AEROSERV_RESPONSE_GROWING:
-    case AEROSERV_RESPONSE_LIMIT_CYCLE:
-    case AEROSERV_RESPONSE_DIVERGENCE: return 1;
-    default: return r->dom.zeta < 0 ? 1 : 0;
-    }
+    return r->unstable;
 }
 
-void ol_classify(ol_run *r)
+/* row s of the library's history into the app's (degrees, omega_alpha t/2pi) */
+static void copy_row(ol_run *r, aeroserv_openloop *ol, long s)
 {
-    r->classified = 0;
-    r->kind = AEROSERV_RESPONSE_UNKNOWN;
-    memset(&r->dom, 0, sizeof r->dom);
-    r->lco_amp = 0;
-    if (r->rows < 8) return;
-    /* The identification wants a record of some tens of samples per period: an explicit
-     * run's thousands of steps per period are decimated (every stride-th step). */
-    size_t stride = r->spp > 128 ? (size_t)(r->spp / 64) : 1;
-    size_t n = (r->rows - 1) / stride + 1;
-    double *y = malloc(n * sizeof *y);
-    if (!y) return;
-    for (size_t k = 0; k < n; k++) y[k] = r->hist[k * stride * OL_NCOL + OL_ALPHA];
-    /* time in units of 1/omega_alpha: the frequency comes out as omega/omega_alpha */
-    if (n >= 8 && aeroserv_identify_classify(y, n, (double)stride * r->dt * r->omega_a, &r->kind, &r->dom,
-                                             &r->lco_amp, NULL) == AEROSERV_OK)
-        r->classified = 1;
-    free(y);
+    aeroserv_openloop_row w;
+    if (aeroserv_openloop_get_row(ol, s, &w) != AEROSERV_OK) return;
+    double *v = r->hist + (size_t)s * OL_NCOL;
+    v[OL_T] = w.t;
+    v[OL_WT] = w.t * r->omega_a / (2.0 * PI);
+    v[OL_H] = w.h;
+    v[OL_ALPHA] = w.alpha / DEG;
+    v[OL_BETA] = w.beta / DEG;
+    v[OL_CL] = w.cl;
+    v[OL_CM] = w.cm;
+    v[OL_CH] = w.ch;
+    r->rows = (size_t)s + 1;
 }
 
-static void record_row(ol_run *r, long step)
-{
-    double q[3] = {0, 0, 0}, beta = 0;
-    aeroserv_coupled_get_state(r->cpl, q, NULL);
-    aeroserv_coupled_get_flap(r->cpl, &beta);
-    aeroserv_flow_loads L;
-    memset(&L, 0, sizeof L);
-    aeroserv_coupled_get_loads(r->cpl, &L);
-    double *v = r->hist + (size_t)step * OL_NCOL;
-    v[OL_T] = (double)step * r->dt;
-    v[OL_WT] = v[OL_T] * r->omega_a / (2.0 * PI);
-    v[OL_H] = q[0];
-    v[OL_ALPHA] = q[1] / DEG;
-    v[OL_BETA] = beta / DEG;
-    v[OL_CL] = L.cl;
-    v[OL_CM] = L.cm;
-    v[OL_CH] = L.ch;
-    r->rows = (size_t)step + 1;
-}
-
-/* The user blob of an openloop checkpoint: this header, then the history rows 0 .. step. */
-typedef struct ol_blob {
-    char magic[8];
-    int64_t step, spp, ncol, inner_total, unconverged;
-    double dt;
-} ol_blob;
-
-static const char OL_MAGIC[8] = {'A', 'S', 'O', 'L', 'H', 'I', 'S', '2'};
-
-static int write_checkpoint(ol_run *r, long step)
-{
-    size_t hb = (size_t)(step + 1) * OL_NCOL * sizeof(double);
-    unsigned char *blob = malloc(sizeof(ol_blob) + hb);
-    if (!blob) {
-        snprintf(r->msg, sizeof r->msg, "checkpoint: out of memory");
-        return -1;
-    }
-    ol_blob h;
-    memset(&h, 0, sizeof h);
-    memcpy(h.magic, OL_MAGIC, sizeof h.magic);
-    h.step = step;
-    h.spp = r->spp;
-    h.ncol = OL_NCOL;
-    h.inner_total = r->inner_total;
-    h.unconverged = r->unconverged;
-    h.dt = r->dt;
-    memcpy(blob, &h, sizeof h);
-    memcpy(blob + sizeof h, r->hist, hb);
-    char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_status st = aeroserv_checkpoint_write(r->cpl, r->checkpoint_path, blob, sizeof h + hb, err, sizeof err);
-    free(blob);
-    if (st != AEROSERV_OK) {
-        r->status = st;
-        snprintf(r->msg, sizeof r->msg, "checkpoint at step %ld: %s", step, err[0] ? err : aeroserv_strerror(st));
-        return -1;
-    }
-    return 0;
-}
-
-static int read_checkpoint(ol_run *r)
-{
-    char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_checkpoint_info info;
-    memset(&info, 0, sizeof info);
-    info.struct_size = sizeof info;
-    aeroserv_status st = aeroserv_checkpoint_get_info(r->restart_path, &info, err, sizeof err);
-    if (st != AEROSERV_OK) {
-        snprintf(r->msg, sizeof r->msg, "restart: %s", err[0] ? err : aeroserv_strerror(st));
-        return -1;
-    }
-    if (info.user_size < sizeof(ol_blob) || info.user_size > sizeof(ol_blob) + (size_t)(r->total + 1) * OL_NCOL * 8) {
-        snprintf(r->msg, sizeof r->msg,
-                 "restart: %s: not an openloop checkpoint, or one of a run longer than this one's %ld steps "
-                 "(history of %zu bytes)",
-                 r->restart_path, r->total, info.user_size);
-        return -1;
-    }
-    unsigned char *blob = malloc(info.user_size);
-    if (!blob) {
-        snprintf(r->msg, sizeof r->msg, "restart: out of memory");
-        return -1;
-    }
-    /* validate the blob before the system is touched: read it through get_info's size,
-     * then the library restores the state only if everything matches */
-    size_t got = 0;
-    st = aeroserv_checkpoint_read(r->cpl, r->restart_path, blob, info.user_size, &got, err, sizeof err);
-    if (st != AEROSERV_OK) {
-        free(blob);
-        snprintf(r->msg, sizeof r->msg, "restart: %s", err[0] ? err : aeroserv_strerror(st));
-        return -1;
-    }
-    ol_blob h;
-    memcpy(&h, blob, sizeof h);
-    if (memcmp(h.magic, OL_MAGIC, sizeof h.magic) != 0 || h.ncol != OL_NCOL || h.spp != r->spp || h.dt != r->dt ||
-        h.step < 0 || h.step > r->total || got != sizeof h + (size_t)(h.step + 1) * OL_NCOL * sizeof(double)) {
-        free(blob);
-        snprintf(r->msg, sizeof r->msg,
-                 "restart: %s: written by another run (steps per period %lld, dt %.17g; this run %ld, %.17g)",
-                 r->restart_path, (long long)h.spp, h.dt, r->spp, r->dt);
-        return -1;
-    }
-    memcpy(r->hist, blob + sizeof h, (size_t)(h.step + 1) * OL_NCOL * sizeof(double));
-    r->rows = (size_t)h.step + 1;
-    r->step0 = (long)h.step;
-    r->inner_total = (long)h.inner_total;
-    r->unconverged = (long)h.unconverged;
-    free(blob);
-    return 0;
-}
-
+/* The run is the library's (aeroserv_openloop, include/aeroserv/openloop.h); this keeps
+ * the history in the program's units for the files and the callbacks. */
 int ol_run_exec(ol_run *r)
 {
     const ol_config *cfg = r->cfg;
@@ -327,127 +208,96 @@ int ol_run_exec(ol_run *r)
     r->unconverged = 0;
     r->inner_last = 0;
     r->classified = 0;
+    r->unstable = 0;
     r->kind = AEROSERV_RESPONSE_UNKNOWN;
-    r->omega_a = aeroserv_structure_get_omega_alpha(r->st);
-    r->period = 2.0 * PI / r->omega_a;
-    aeroserv_status st = aeroserv_flow_get_stable_dt(r->flow, &r->dt_stable);
-    if (st != AEROSERV_OK) {
-        snprintf(r->msg, sizeof r->msg, "stable time step: %s", aeroserv_flow_last_error(r->flow));
-        return -1;
-    }
-    long spp = cfg->steps_per_period;
-    if (spp == 0 && cfg->dual) spp = 64;
-    if (spp == 0) {
-        double s = ceil(r->period / r->dt_stable);
-        if (!(s <= (double)MAX_STEPS)) {
-            snprintf(r->msg, sizeof r->msg, "stable time step %g: %g steps per pitch period of %g", r->dt_stable, s,
-                     r->period);
-            return -1;
-        }
-        spp = s < 1 ? 1 : (long)s;
-    }
-    r->spp = spp;
-    r->dt = r->period / (double)spp;
-    if (!cfg->dual && r->dt > r->dt_stable * (1.0 + 1e-9)) {
-        snprintf(r->msg, sizeof r->msg,
-                 "[openloop] steps_per_period = %ld: the time step %g exceeds the explicit stability limit %g of scheme "
-                 "= explicit (CFL of [flow]): use steps_per_period = 0 (automatic) or at least %.0f",
-                 spp, r->dt, r->dt_stable, ceil(r->period / r->dt_stable));
-        return -1;
-    }
-    double tot = floor(r->periods * (double)spp + 0.5);
-    if (!(tot <= (double)MAX_STEPS)) {
-        snprintf(r->msg, sizeof r->msg, "%g periods of %ld steps: too many steps (at most %ld)", r->periods, spp,
-                 MAX_STEPS);
-        return -1;
-    }
-    r->total = tot < 1 ? 1 : (long)tot;
-    free(r->hist);
-    r->hist = malloc((size_t)(r->total + 1) * OL_NCOL * sizeof *r->hist);
-    if (!r->hist) {
-        snprintf(r->msg, sizeof r->msg, "out of memory");
-        return -1;
-    }
-
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
-    cp.flow = r->flow;
-    cp.structure = r->st;
-    cp.deformer = r->def;
-    cp.scheme = cfg->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
-    cp.dt = r->dt;
-    cp.pivot_x = cfg->x_ea;
-    cp.pivot_y = 0.0;
-    cp.hinge_x = cfg->x_hinge;
-    cp.hinge_y = 0.0;
-    cp.dual_max_inner = cfg->max_inner;
-    cp.dual_orders = cfg->orders;
-    cp.dual_scheme = cfg->dual_scheme;
-    cp.dual_cfl = cfg->dual_cfl;
-    cp.error_text = err;
-    cp.error_text_size = sizeof err;
-    st = aeroserv_coupled_create(&cp, &r->cpl);
+    aeroserv_openloop_params op;
+    aeroserv_openloop_params_init(&op);
+    op.flow = r->flow;
+    op.structure = r->st;
+    op.deformer = r->def;
+    op.scheme = cfg->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
+    op.steps_per_period = cfg->steps_per_period;
+    op.periods = r->periods;
+    op.dual_max_inner = cfg->max_inner;
+    op.dual_orders = cfg->orders;
+    op.dual_scheme = cfg->dual_scheme;
+    op.dual_cfl = cfg->dual_cfl;
+    memcpy(op.q0, cfg->q0, sizeof op.q0);
+    memcpy(op.qdot0, cfg->qd0_scaled, sizeof op.qdot0);
+    op.error_text = err;
+    op.error_text_size = sizeof err;
+    aeroserv_openloop *ol = NULL;
+    aeroserv_status st = aeroserv_openloop_create(&op, &ol);
     if (st != AEROSERV_OK) {
         snprintf(r->msg, sizeof r->msg, "%s", err[0] ? err : aeroserv_strerror(st));
         return -1;
     }
-    const int n = aeroserv_structure_get_ndof(r->st);
-    if (r->restart_path && r->restart_path[0]) {
-        if (read_checkpoint(r) != 0) goto setup_fail;
-    } else {
-        double qd[3];
-        for (int i = 0; i < 3; i++) qd[i] = cfg->qd0_scaled[i] * r->omega_a;
-        st = aeroserv_coupled_set_state(r->cpl, cfg->q0, qd);
-        if (st != AEROSERV_OK) {
-            snprintf(r->msg, sizeof r->msg, "initial position (h/b %g, alpha %g deg%s): %s", cfg->q0[0],
-                     cfg->q0[1] / DEG, n == 3 ? ", flap set" : "", aeroserv_coupled_last_error(r->cpl));
-            goto setup_fail;
-        }
-        record_row(r, 0);
+    r->omega_a = aeroserv_openloop_get_omega_alpha(ol);
+    r->period = 2.0 * PI / r->omega_a;
+    r->dt = aeroserv_openloop_get_dt(ol);
+    r->dt_stable = aeroserv_openloop_get_stable_dt(ol);
+    r->spp = aeroserv_openloop_get_steps_per_period(ol);
+    r->total = aeroserv_openloop_get_total_steps(ol);
+    free(r->hist);
+    r->hist = malloc((size_t)(r->total + 1) * OL_NCOL * sizeof *r->hist);
+    if (!r->hist) {
+        snprintf(r->msg, sizeof r->msg, "out of memory");
+        aeroserv_openloop_destroy(ol);
+        return -1;
     }
+    if (r->restart_path && r->restart_path[0]) {
+        if (aeroserv_openloop_checkpoint_read(ol, r->restart_path) != AEROSERV_OK) {
+            snprintf(r->msg, sizeof r->msg, "restart: %s", aeroserv_openloop_last_error(ol));
+            aeroserv_openloop_destroy(ol);
+            return -1;
+        }
+        r->step0 = aeroserv_openloop_get_step_count(ol);
+    }
+    for (long s = 0; s <= r->step0; s++) copy_row(r, ol, s);
+    r->cpl = aeroserv_openloop_get_coupled(ol);
     if (r->on_step && r->on_step(r->user, r, r->step0)) r->stopped = 1;
-
     const double t0 = progress_now();
-    const long unconverged0 = r->unconverged; /* those of the run before a restart */
-    aeroserv_coupled_report rep;
     for (long s = r->step0 + 1; s <= r->total && !r->stopped; s++) {
-        st = aeroserv_coupled_step(r->cpl);
+        st = aeroserv_openloop_step(ol);
         if (st != AEROSERV_OK) {
             r->status = st;
             r->fail_step = s;
-            const double ph = (double)s * r->dt * r->omega_a / (2.0 * PI);
-            snprintf(r->msg, sizeof r->msg, "step %ld (omega_alpha t/2pi = %.4f): %s", s, ph,
-                     aeroserv_coupled_last_error(r->cpl));
+            snprintf(r->msg, sizeof r->msg, "%s", aeroserv_openloop_last_error(ol));
             break;
         }
+        aeroserv_coupled_report rep;
         aeroserv_coupled_get_report(r->cpl, &rep);
         r->inner_last = rep.inner;
-        r->inner_total += rep.inner;
-        r->unconverged = unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
-        record_row(r, s);
+        copy_row(r, ol, s);
         if (r->checkpoint_path && r->checkpoint_every > 0 && (s % r->checkpoint_every == 0 || s == r->total) &&
-            write_checkpoint(r, s) != 0) {
+            (st = aeroserv_openloop_checkpoint_write(ol, r->checkpoint_path)) != AEROSERV_OK) {
+            r->status = st;
             r->fail_step = s;
+            snprintf(r->msg, sizeof r->msg, "%s", aeroserv_openloop_last_error(ol));
             break;
         }
         if (r->on_step && r->on_step(r->user, r, s)) r->stopped = 1;
     }
     r->wall_s = progress_now() - t0;
-    aeroserv_coupled_destroy(r->cpl);
+    aeroserv_openloop_result res;
+    res.struct_size = sizeof res;
+    if (aeroserv_openloop_get_result(ol, &res) == AEROSERV_OK) {
+        r->inner_total = res.inner_total;
+        r->unconverged = res.unconverged;
+        r->classified = res.classified;
+        r->kind = res.kind;
+        r->dom = res.dominant;
+        r->lco_amp = res.lco_amplitude / DEG;
+        r->unstable = res.unstable;
+    }
     r->cpl = NULL;
-    ol_classify(r);
+    aeroserv_openloop_destroy(ol);
     return r->msg[0] ? 1 : 0;
-setup_fail:
-    aeroserv_coupled_destroy(r->cpl);
-    r->cpl = NULL;
-    return -1;
 }
 
 void ol_run_free(ol_run *r)
 {
-    aeroserv_coupled_destroy(r->cpl);
-    r->cpl = NULL;
     free(r->hist);
     r->hist = NULL;
     r->rows = 0;

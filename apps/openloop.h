@@ -56,7 +56,7 @@ typedef struct ol_run {
     long checkpoint_every;
     const char *restart_path;     /* openloop: continue from this checkpoint */
     /* results */
-    aeroserv_coupled *cpl;        /* alive during the run (for the callback), destroyed at its end */
+    aeroserv_coupled *cpl;        /* the library run's, alive during the run (for the callback) */
     double omega_a, period, dt, dt_stable;
     long spp, total, step0;       /* steps per period, total steps, first step (restart) */
     double *hist;                 /* (total + 1) x OL_NCOL rows: step 0 .. total */
@@ -74,16 +74,14 @@ typedef struct ol_run {
     aeroserv_response_kind kind;
     aeroserv_damping_estimate dom; /* omega in units of omega_alpha */
     double lco_amp;               /* degrees */
+    int unstable;                 /* the library's reading of the classification */
 } ol_run;
 
-/* Run: coupled system created, initial state set (or restored), time stepped, the pitch
- * response classified. Returns 0 when the run completed, 1 when a step failed (r->status,
+/* Run (the library's aeroserv_openloop): coupled system created, initial state set (or
+ * restored), time stepped, the pitch response classified. Returns 0 when the run completed, 1 when a step failed (r->status,
  * r->msg; the history up to it is kept and classified), -1 on a set-up error (r->msg). */
 int ol_run_exec(ol_run *r);
 void ol_run_free(ol_run *r);
-
-/* Classify the pitch history of a run (the rows it has). */
-void ol_classify(ol_run *r);
 
 /* "decaying", "flutter (growing)", "limit cycle", "divergence", "neutral", "unknown". */
 const char *ol_kind_name(aeroserv_response_kind k);

@@ -72,6 +72,14 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   add_test(NAME example.mesh_report_generated COMMAND example_mesh_report NACA2412)
   add_test(NAME example.mesh_report_su2 COMMAND example_mesh_report ${AEROSERV_SHARED_DATA}/mesh_NACA0012_inv.su2)
   set_tests_properties(example.mesh_report_generated example.mesh_report_su2 PROPERTIES LABELS example)
+  # the open-loop run of the library from a C program: Fig. 7's section flutters at U 1.9
+  # and is stable at U 1.0 (4 periods of 24 steps on the example's small mesh)
+  add_test(NAME example.open_loop_flutter COMMAND example_open_loop 1.9 4 24)
+  set_tests_properties(example.open_loop_flutter PROPERTIES LABELS example
+    PASS_REGULAR_EXPRESSION "U 1.9: flutter \\(growing\\), zeta -0\\.0[0-9]+, .*; unstable;")
+  add_test(NAME example.open_loop_stable COMMAND example_open_loop 1.0 4 24)
+  set_tests_properties(example.open_loop_stable PROPERTIES LABELS example
+    PASS_REGULAR_EXPRESSION "U 1: decaying, zeta \\+0\\.[0-9]+, .*; stable;")
   file(GLOB _app_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/test_*.sh")
   foreach(_src ${_app_tests})
     get_filename_component(_name "${_src}" NAME_WE)

@@ -22,5 +22,6 @@
 #include "aeroserv/identify.h"
 #include "aeroserv/checkpoint.h"
 #include "aeroserv/adaptive.h"
+#include "aeroserv/openloop.h"
 
 #endif

@@ -1,0 +1,178 @@
+/**
+ * @file openloop.h
+ * @brief An open-loop run of the typical section: the free response of a flow, a structure
+ *        and a deformer coupled, from an initial displacement or velocity, with its history,
+ *        its checkpoint and the classification of its pitch response (docs/aeroelastic-runs.md).
+ *
+ * What `aeroserv openloop` and each run of `aeroserv flutter` do, for a C program: the time
+ * step is chosen from the pitch period (dual time: `steps_per_period`, 64 by default;
+ * explicit: the stable step of the flow, refused when asked for a larger one), the coupled
+ * system is created about the deformer's pivot and hinge (the one source of both), the
+ * initial state is set, and every step appends a row to the history. Units are those of
+ * docs/theory.md §1: flow time c/a_inf, h/b, radians.
+ *
+ * Thread safety: one run serves one thread at a time; its const getters may run
+ * concurrently. The borrowed handles must not be used elsewhere during the run.
+ */
+#ifndef AEROSERV_OPENLOOP_H
+#define AEROSERV_OPENLOOP_H
+
+#include <stddef.h>
+
+#include "aeroserv/common.h"
+#include "aeroserv/coupled.h"
+#include "aeroserv/identify.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** @brief Opaque open-loop run. */
+typedef struct aeroserv_openloop aeroserv_openloop;
+
+/** @brief Parameters of aeroserv_openloop_create(). Initialise with aeroserv_openloop_params_init(). */
+typedef struct aeroserv_openloop_params {
+    size_t struct_size;              /**< set by params_init */
+    aeroserv_flow *flow;             /**< flow (borrowed; its state is the initial flow) */
+    aeroserv_structure *structure;   /**< structure (borrowed; 2 or 3 DOF) */
+    aeroserv_deformer *deformer;     /**< deformer of the flow's mesh (borrowed); its pivot is the elastic
+                                          axis and its hinge the flap hinge of the coupled system */
+    int scheme;                      /**< AEROSERV_COUPLED_DUAL (default) or AEROSERV_COUPLED_EXPLICIT */
+    long steps_per_period;           /**< steps per pitch period 2 pi/omega_alpha; 0 (default): 64 in dual time,
+                                          the flow's stable step with the explicit scheme */
+    double periods;                  /**< run length in pitch periods (default 15) */
+    int dual_max_inner;              /**< dual: inner iterations at most (default 50) */
+    double dual_orders;              /**< dual: inner residual drop, orders (default 2) */
+    int dual_scheme;                 /**< dual: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_NEWTON */
+    double dual_cfl;                 /**< dual: pseudo-time CFL number (default 1000) */
+    double q0[3];                    /**< initial h/b, alpha, beta (rad); beta only with 3 DOF (default 0) */
+    double qdot0[3];                 /**< initial velocities per unit omega_alpha t: (h/b)', alpha', beta' (default 0) */
+    aeroserv_log_fn log;             /**< optional log callback */
+    void *log_user;                  /**< its user pointer */
+    char *error_text;                /**< optional buffer for a failed create's message */
+    size_t error_text_size;          /**< its size */
+} aeroserv_openloop_params;
+
+/** @brief One row of the history: the state after a step (row 0: the initial state). */
+typedef struct aeroserv_openloop_row {
+    double t;      /**< flow time */
+    double h;      /**< plunge h/b */
+    double alpha;  /**< pitch, rad */
+    double beta;   /**< flap, rad */
+    double cl;     /**< lift coefficient */
+    double cm;     /**< moment coefficient about the elastic axis */
+    double ch;     /**< hinge-moment coefficient */
+} aeroserv_openloop_row;
+
+/** @brief What the run did, and the classification of its pitch history. */
+typedef struct aeroserv_openloop_result {
+    size_t struct_size;                 /**< set by the caller to sizeof; the library writes only fields inside it */
+    long steps;                         /**< steps done */
+    long inner_total;                   /**< dual: inner iterations of all steps */
+    long unconverged;                   /**< dual: steps that stopped at dual_max_inner short of dual_orders */
+    int classified;                     /**< 1 if the record was long enough to classify */
+    aeroserv_response_kind kind;        /**< decaying, growing, limit cycle, divergence, neutral, unknown */
+    aeroserv_damping_estimate dominant; /**< dominant mode: zeta, omega in units of omega_alpha */
+    double lco_amplitude;               /**< limit cycle: pitch amplitude, rad */
+    int unstable;                       /**< 1: growing, limit cycle or divergence; neutral and unknown follow the
+                                             sign of zeta (< 0: unstable) */
+} aeroserv_openloop_result;
+
+/** @brief Called by aeroserv_openloop_run() after every step; non-zero stops the run. */
+typedef int (*aeroserv_openloop_step_fn)(void *user, const aeroserv_openloop *run, long step);
+
+/** @brief Defaults. @param[out] p parameters. @since 0.3 */
+AEROSERV_API void aeroserv_openloop_params_init(aeroserv_openloop_params *p);
+
+/**
+ * @brief Create the run: choose the time step, couple the handles, set the initial state,
+ *        record row 0.
+ * @param[in] p parameters. @param[out] out new run, NULL on failure.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (a missing handle); AEROSERV_ERR_OUT_OF_RANGE
+ *         (periods, steps_per_period, the inner settings; `steps_per_period = N: the time step
+ *         ... exceeds the explicit stability limit ...` for an explicit step above the stable
+ *         one; too many steps); a refusal of aeroserv_coupled_create(); AEROSERV_ERR_NO_MEMORY.
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_create(const aeroserv_openloop_params *p, aeroserv_openloop **out);
+
+/** @brief Destroy (NULL accepted); the borrowed handles are not touched. @param[in] r run. @since 0.3 */
+AEROSERV_API void aeroserv_openloop_destroy(aeroserv_openloop *r);
+
+/** @brief Latest failure text. @param[in] r run. @since 0.3 */
+AEROSERV_API const char *aeroserv_openloop_last_error(const aeroserv_openloop *r);
+
+/**
+ * @brief One step (the next of aeroserv_openloop_get_total_steps()).
+ * @return AEROSERV_OK; AEROSERV_ERR_STATE (the run is complete, or a step failed before);
+ *         a failure of the coupled step, with the step and its phase in the message (the
+ *         history up to it is kept).
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_step(aeroserv_openloop *r);
+
+/**
+ * @brief Step to the end, calling @p fn (optional) after every step; a non-zero return stops
+ *        the run early (AEROSERV_OK; it can be continued by another call).
+ * @return AEROSERV_OK; the failure of a step (see aeroserv_openloop_step()).
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_run(aeroserv_openloop *r, aeroserv_openloop_step_fn fn, void *user);
+
+/** @brief Steps per pitch period of the run. @since 0.3 */
+AEROSERV_API long aeroserv_openloop_get_steps_per_period(const aeroserv_openloop *r);
+/** @brief Steps of the whole run (periods × steps per period). @since 0.3 */
+AEROSERV_API long aeroserv_openloop_get_total_steps(const aeroserv_openloop *r);
+/** @brief Steps done (0 after create; the checkpoint's step after a restart). @since 0.3 */
+AEROSERV_API long aeroserv_openloop_get_step_count(const aeroserv_openloop *r);
+/** @brief The time step, flow time. @since 0.3 */
+AEROSERV_API double aeroserv_openloop_get_dt(const aeroserv_openloop *r);
+/** @brief The flow's explicit stable step when the run was created, flow time. @since 0.3 */
+AEROSERV_API double aeroserv_openloop_get_stable_dt(const aeroserv_openloop *r);
+/** @brief omega_alpha of the structure, per flow time. @since 0.3 */
+AEROSERV_API double aeroserv_openloop_get_omega_alpha(const aeroserv_openloop *r);
+/** @brief The coupled system the run steps (borrowed, alive as long as the run). @since 0.3 */
+AEROSERV_API aeroserv_coupled *aeroserv_openloop_get_coupled(const aeroserv_openloop *r);
+
+/**
+ * @brief Row @p step of the history (0 .. aeroserv_openloop_get_step_count()).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL); AEROSERV_ERR_OUT_OF_RANGE (not recorded).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_get_row(const aeroserv_openloop *r, long step,
+                                                       aeroserv_openloop_row *row);
+
+/**
+ * @brief What the run did so far, and the classification of its pitch history
+ *        (aeroserv_identify_classify() on the history, decimated to at most about 64 samples
+ *        per pitch period).
+ * @param[in] r run. @param[out] res result (set res->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small); AEROSERV_ERR_NO_MEMORY.
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_get_result(const aeroserv_openloop *r, aeroserv_openloop_result *res);
+
+/**
+ * @brief Write a checkpoint: the coupled checkpoint of aeroserv_checkpoint_write() whose user
+ *        blob holds the run's history and counters, little-endian (docs/checkpoint.md);
+ *        written atomically.
+ * @return AEROSERV_OK; a failure of aeroserv_checkpoint_write().
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_checkpoint_write(aeroserv_openloop *r, const char *path);
+
+/**
+ * @brief Continue from a checkpoint of a run of the same set-up (mesh, step, steps per
+ *        period; its step at most this run's total); nothing changes when it is refused.
+ * @return AEROSERV_OK; the refusals of aeroserv_checkpoint_read(); AEROSERV_ERR_PARSE (not an
+ *         open-loop checkpoint); AEROSERV_ERR_SIZE_MISMATCH (another step, steps per period, or
+ *         a longer run), each with a message naming the file.
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_checkpoint_read(aeroserv_openloop *r, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROSERV_OPENLOOP_H */
