@@ -69,7 +69,7 @@ for n in $steps; do
       awk -v a="$m1" -v sa="$s1" -v b="$m2" -v sb="$s2" -v c="$col" 'BEGIN {
         d = b - a; s = sqrt(sa * sa + sb * sb);
         printf "  %s: difference of the means %.4f, combined standard error %.4f: %.2f standard errors\n",
-          c == 5 ? "last period" : "time to halve", d, s, s > 0 ? (d < 0 ? -d : d) / s : 0 }'
+          (c == 5 ? "last period" : "time to halve"), d, s, (s > 0 ? (d < 0 ? -d : d) / s : 0) }'
     done
   fi
   prev=$f

@@ -52,24 +52,40 @@ resp() {
     }
     print (amp == "" ? "-" : amp), (z == "" ? "-" : z), (w == "" ? "-" : w) }'
 }
+# from a history: max |alpha| over the last 3 periods (deg), and omega/omega_alpha from the
+# upward zero crossings of alpha - mean over the last 5 periods
+lco() {
+  awk -F, 'NR > 1 { n++; wt[n] = $2; a[n] = $4 } END {
+    T = wt[n]; amax = 0; s = 0; m = 0;
+    for (i = 1; i <= n; i++) { if (wt[i] > T - 3) { v = a[i] < 0 ? -a[i] : a[i]; if (v > amax) amax = v }
+                               if (wt[i] > T - 5) { s += a[i]; m++ } }
+    mean = s / m; k = 0;
+    for (i = 2; i <= n; i++) if (wt[i] > T - 5 && a[i - 1] - mean < 0 && a[i] - mean >= 0) {
+      k++; c[k] = wt[i - 1] + (wt[i] - wt[i - 1]) * (mean - a[i - 1]) / (a[i] - a[i - 1]) }
+    printf "%.4f %s\n", amax, (k > 1 ? sprintf("%.4f", (k - 1) / (c[k] - c[1])) : "-") }' "$1"
+}
 for c in $cases; do
-  ref="$out/${c}_explicit/summary.txt"
-  echo "$c (against the explicit run):"
-  printf '  %-12s %-14s %-12s %-12s %-22s %s\n' "steps/period" "amplitude deg" "zeta" "omega/w_a" "vs explicit (amp, w)" "inner iterations"
+  ref="$out/${c}_explicit"
+  echo "$c: the last periods of the history (max |alpha| over 3, frequency over 5) against the explicit run;"
+  echo "  the classifier's reading of the whole record"
+  printf '  %-12s %-10s %-10s %-18s | %-18s %-9s %-9s | %s\n' "steps/period" "max|a| deg" "omega/w_a" "vs explicit" \
+    "class" "zeta" "omega/w_a" "inner iterations"
   for n in $steps explicit; do
-    f="$out/${c}_$n$tag/summary.txt"
-    [ "$n" = explicit ] && f=$ref
-    [ -f "$f" ] || { printf '  %-12s (not run)\n' "$n"; continue; }
-    set -- $(resp "$f"); amp=$1 z=$2 w=$3
-    d="-"
-    if [ -f "$ref" ] && [ "$n" != explicit ]; then
-      set -- $(resp "$ref")
-      d=$(awk -v a="$amp" -v b="$1" -v w="$w" -v v="$3" 'BEGIN {
-        da = (a == "-" || b == "-") ? "-" : sprintf("%+.2f%%", 100 * (a - b) / b);
+    d="$out/${c}_$n$tag"
+    [ "$n" = explicit ] && d=$ref
+    [ -f "$d/summary.txt" ] || { printf '  %-12s (not run)\n' "$n"; continue; }
+    set -- $(lco "$d/openloop_history.csv"); amp=$1 w=$2
+    dv="-"
+    if [ -f "$ref/summary.txt" ] && [ "$n" != explicit ]; then
+      set -- $(lco "$ref/openloop_history.csv")
+      dv=$(awk -v a="$amp" -v b="$1" -v w="$w" -v v="$2" 'BEGIN {
+        da = sprintf("%+.2f%%", 100 * (a - b) / b);
         dw = (w == "-" || v == "-") ? "-" : sprintf("%+.2f%%", 100 * (w - v) / v);
-        print da ", " dw }')
+        print da "," dw }')
     fi
-    it=$(sed -n 's/^  scheme .*, \([0-9.]* inner iterations per step on average\).*(\(.*\))$/\1 (\2)/p' "$f")
-    printf '  %-12s %-14s %-12s %-12s %-22s %s\n' "$n" "$amp" "$z" "$w" "$d" "${it:-explicit RK5}"
+    set -- $(resp "$d/summary.txt"); z=$2 wc=$3
+    cls=$(sed -n 's/^  response *\([a-z() ]*\).*/\1/p' "$d/summary.txt" | sed 's/ *$//; s/ /_/g')
+    it=$(sed -n 's/^  scheme .*, \([0-9.]*\) inner iterations per step.*; \([0-9]* of [0-9]*\) steps stopped.*/\1 per step, \2 at the cap/p' "$d/summary.txt")
+    printf '  %-12s %-10s %-10s %-18s | %-18s %-9s %-9s | %s\n' "$n" "$amp" "$w" "$dv" "$cls" "$z" "$wc" "${it:-explicit RK5}"
   done
 done
