@@ -60,6 +60,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp)
     cp.scheme = scheme;
     cp.dt = dt;
     cp.pivot_x = 0.4;
+    cp.dual_max_inner = 100; /* the figures of bench/README.md (the coupled default was 100 until 0.3) */
     aeroserv_coupled *c = NULL;
     if (aeroserv_coupled_create(&cp, &c) != AEROSERV_OK) exit(1);
     double dq[3] = {-0.01 * wa / 0.5, 0, 0};

@@ -40,7 +40,8 @@ typedef struct aeroserv_coupled_params {
     aeroserv_flow *flow;         /**< flow (borrowed; its state is the initial flow) */
     aeroserv_structure *structure; /**< structure (borrowed) */
     aeroserv_deformer *deformer; /**< deformer of the flow's mesh (borrowed) */
-    int scheme;                  /**< AEROSERV_COUPLED_EXPLICIT (default) or AEROSERV_COUPLED_DUAL */
+    int scheme;                  /**< AEROSERV_COUPLED_DUAL (default since 0.3, as the aeroserv program's) or
+                                      AEROSERV_COUPLED_EXPLICIT (the default of 0.1-0.2) */
     double dt;                   /**< time step, flow time c/a_inf, > 0 (required) */
     double pivot_x;              /**< elastic axis in the undeformed grid, chords (default 0.4, a = -0.2).
                                       Must be the deformer's pivot (create refuses another, naming
@@ -50,7 +51,7 @@ typedef struct aeroserv_coupled_params {
     double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75). Must be the
                                       deformer's hinge; create sets the flow's hinge to it (C_h) */
     double hinge_y;              /**< (default 0) */
-    int dual_max_inner;          /**< dual: inner iterations at most (default 100) */
+    int dual_max_inner;          /**< dual: inner iterations at most (default 50 since 0.3, as the program's; 100 before) */
     double dual_orders;          /**< dual: inner residual drop, orders (default 2) */
     aeroserv_log_fn log;         /**< optional log callback */
     void *log_user;              /**< its user pointer */
