@@ -553,69 +553,41 @@ typedef struct fl_case {
     char outcome[600];
 } fl_case;
 
-/* A response the damping ratio describes: a damped or growing oscillation. */
-static int oscillatory(const fl_run *r)
-{
-    return (strcmp(r->outcome, "decaying") == 0 || strcmp(r->outcome, "flutter") == 0 ||
-            strcmp(r->outcome, "neutral") == 0) &&
-           isfinite(r->zeta) && r->zeta > -0.999 && r->omega > 0;
-}
-
-/* The search of one Mach number, fed one run at a time, so that one process runs it
- * straight through and rank 0 of several interleaves the runs of all the Mach numbers
- * (each search's sequence of runs is the same either way). First u_low (stable, or there
- * is no flutter in range), then u_high (unstable, or none in range); then, between two
- * oscillatory responses of opposite damping, the next U is where the damping ratio,
- * interpolated linearly, is zero: false position, Illinois variant (an end kept twice in a
- * row has its damping halved, so that both ends close in). When an end is not a damped or
- * growing oscillation (divergence, limit cycle) the bracket is bisected. The sequence of
- * runs does not depend on the tolerance, so a finer one continues an earlier search. */
+/* The search of one Mach number is the library's (aeroserv_flutter_search, flutter.h), fed
+ * one run at a time, so that one process runs it straight through and rank 0 of several
+ * interleaves the runs of all the Mach numbers (each search's sequence of runs is the same
+ * either way). This keeps the program's texts and its Mach-number record beside it. */
 enum { FS_LOW, FS_HIGH, FS_REFINE, FS_DONE };
 
 typedef struct fl_search {
     fl_case *fc;
+    aeroserv_flutter_search *h;
     double u_low, u_high, tol;
-    int phase;
-    double next_u;                 /* the run the search needs next (phase < FS_DONE) */
-    fl_run rs, ru;                 /* the runs at the stable and unstable ends */
-    double us, uu, fs, fu;         /* the bracket and the (Illinois-scaled) damping at its ends */
-    int last;                      /* +1: the stable end moved last, -1: the unstable end */
-    int it, falsi;
+    fl_run r_low;                  /* the u_low run (its outcome, for the "no flutter" text) */
 } fl_search;
 
-static void search_finish(fl_search *s)
+static int fs_phase(const fl_search *s)
 {
-    fl_case *fc = s->fc;
-    s->phase = FS_DONE;
-    fc->status = 0;
-    fc->u_stable = s->us;
-    fc->u_unstable = s->uu;
-    fc->u_flutter = 0.5 * (s->us + s->uu);
-    fc->omega = s->ru.omega;
-    /* divergence is static (a real pole); the classifier also says divergence for a short
-     * record that ends in a growing swing, whose end-dominant mode is oscillatory: flutter */
-    const int real_pole = s->ru.zeta <= -0.999 || s->ru.omega == 0;
-    snprintf(fc->outcome, sizeof fc->outcome, "%s",
-             strcmp(s->ru.outcome, "divergence") == 0 ? (real_pole ? "divergence" : "flutter (growing; classified divergence)")
-             : strcmp(s->ru.outcome, "lco") == 0      ? "flutter (limit cycle)"
-                                                      : "flutter");
+    double u = 0;
+    if (!aeroserv_flutter_search_next(s->h, &u)) return FS_DONE;
+    if (aeroserv_flutter_search_is_refining(s->h)) return FS_REFINE;
+    return u == s->u_low ? FS_LOW : FS_HIGH;
 }
 
-/* The next U of the refinement, or the end of the search. */
-static void search_next(fl_search *s)
+static double fs_next_u(const fl_search *s)
 {
-    if (s->it >= MAX_BISECT || !((s->uu - s->us) / s->us > s->tol)) {
-        search_finish(s);
-        return;
-    }
-    double um = 0.5 * (s->us + s->uu), w = s->uu - s->us;
-    s->falsi = oscillatory(&s->rs) && oscillatory(&s->ru) && s->fs > 0 && s->fu < 0;
-    if (s->falsi) {
-        um = s->us + w * s->fs / (s->fs - s->fu);
-        if (um < s->us + 0.05 * w) um = s->us + 0.05 * w;
-        if (um > s->uu - 0.05 * w) um = s->uu - 0.05 * w;
-    }
-    s->next_u = um;
+    double u = NAN;
+    aeroserv_flutter_search_next(s->h, &u);
+    return u;
+}
+
+/* refinements left: log2 of the bracket's width over the tolerance */
+static double fs_remaining(const fl_search *s)
+{
+    aeroserv_flutter_result res;
+    res.struct_size = sizeof res;
+    aeroserv_flutter_search_get_result(s->h, &res);
+    return log2(fmax((res.u_unstable - res.u_stable) / res.u_stable / s->tol, 1.0));
 }
 
 static void search_begin(fl_search *s, fl_case *fc, double u_low, double u_high, double tol)
@@ -627,77 +599,84 @@ static void search_begin(fl_search *s, fl_case *fc, double u_low, double u_high,
     s->tol = tol;
     fc->u_stable = fc->u_unstable = fc->u_flutter = fc->omega = NAN;
     fc->runs = fc->resumed = 0;
-    s->phase = FS_LOW;
-    s->next_u = u_low;
+    aeroserv_flutter_search_params p;
+    aeroserv_flutter_search_params_init(&p);
+    p.u_low = u_low;
+    p.u_high = u_high;
+    p.tolerance = tol;
+    p.max_refine = MAX_BISECT;
+    if (aeroserv_flutter_search_create(&p, &s->h) != AEROSERV_OK) { /* the case was checked: out of memory */
+        app_error("flutter search: out of memory");
+        exit(1);
+    }
 }
 
-/* The run at next_u is r: take it and move on. */
+static void search_end(fl_search *s)
+{
+    aeroserv_flutter_search_destroy(s->h);
+    s->h = NULL;
+}
+
+static aeroserv_response_kind kind_of(const char *outcome)
+{
+    if (strcmp(outcome, "decaying") == 0) return AEROSERV_RESPONSE_DECAYING;
+    if (strcmp(outcome, "flutter") == 0) return AEROSERV_RESPONSE_GROWING;
+    if (strcmp(outcome, "lco") == 0) return AEROSERV_RESPONSE_LIMIT_CYCLE;
+    if (strcmp(outcome, "divergence") == 0) return AEROSERV_RESPONSE_DIVERGENCE;
+    if (strcmp(outcome, "neutral") == 0) return AEROSERV_RESPONSE_NEUTRAL;
+    return AEROSERV_RESPONSE_UNKNOWN; /* unknown, failed, "growing" (a breakdown after growth) */
+}
+
+/* The run at the search's next U is r: take it and move on. */
 static void search_feed(fl_ctx *x, fl_search *s, const fl_run *r)
 {
     fl_case *fc = s->fc;
-    const double u = s->next_u;
+    const double u = fs_next_u(s);
+    const int was_low = fs_phase(s) == FS_LOW;
     fc->runs++;
     fc->resumed += r->earlier;
     if (!x->o->quiet && r->earlier)
         fl_say(x, "  M %-6g U %-8.5g %-10s zeta %+9.5f  omega/omega_alpha %7.4f  %-8s (resumed)\n", fc->mach, u,
                r->outcome, r->zeta, r->omega, r->unstable < 0 ? "FAILED" : r->unstable ? "unstable" : "stable");
-    if (r->unstable < 0) {
-        s->phase = FS_DONE;
+    if (was_low) s->r_low = *r;
+    const aeroserv_flutter_run fr = {u, r->unstable, kind_of(r->outcome), r->zeta, r->omega};
+    aeroserv_flutter_search_feed(s->h, &fr);
+    aeroserv_flutter_result res;
+    res.struct_size = sizeof res;
+    aeroserv_flutter_search_get_result(s->h, &res);
+    switch (res.status) {
+    case AEROSERV_FLUTTER_FAILED:
         fc->status = -1;
         snprintf(fc->outcome, sizeof fc->outcome, "failed at U = %g: %s", u, r->msg);
-        return;
-    }
-    switch (s->phase) {
-    case FS_LOW:
-        s->rs = *r;
-        if (r->unstable) {
-            s->phase = FS_DONE;
-            fc->status = 1;
-            fc->u_unstable = u;
-            fc->omega = r->omega;
-            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (unstable at u_low = %g: %s)", u, r->outcome);
-            return;
-        }
-        s->phase = FS_HIGH;
-        s->next_u = s->u_high;
-        return;
-    case FS_HIGH:
-        if (!r->unstable) {
-            s->phase = FS_DONE;
-            fc->status = 1;
-            fc->u_stable = u;
-            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (stable at u_high = %g)", u);
-            return;
-        }
-        s->ru = *r;
-        s->us = s->u_low;
-        s->uu = s->u_high;
-        s->fs = s->rs.zeta;
-        s->fu = s->ru.zeta;
-        s->last = 0;
-        s->it = 0;
-        s->phase = FS_REFINE;
-        search_next(s);
-        return;
-    case FS_REFINE:
-        if (r->unstable) {
-            s->uu = u;
-            s->ru = *r;
-            s->fu = r->zeta;
-            if (s->falsi && s->last < 0) s->fs *= 0.5;
-            s->last = -1;
+        break;
+    case AEROSERV_FLUTTER_NONE_IN_RANGE:
+        fc->status = 1;
+        if (isfinite(res.u_unstable)) {
+            fc->u_unstable = res.u_unstable;
+            fc->omega = res.omega;
+            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (unstable at u_low = %g: %s)", res.u_unstable,
+                     s->r_low.outcome);
         } else {
-            s->us = u;
-            s->rs = *r;
-            s->fs = r->zeta;
-            if (s->falsi && s->last > 0) s->fu *= 0.5;
-            s->last = 1;
+            fc->u_stable = res.u_stable;
+            snprintf(fc->outcome, sizeof fc->outcome, "no flutter in range (stable at u_high = %g)", res.u_stable);
         }
-        s->it++;
-        search_next(s);
-        return;
-    default:
-        return;
+        break;
+    case AEROSERV_FLUTTER_BRACKETED:
+        fc->status = 0;
+        fc->u_stable = res.u_stable;
+        fc->u_unstable = res.u_unstable;
+        fc->u_flutter = res.u_flutter;
+        fc->omega = res.omega;
+        /* divergence is static (a real pole); the classifier also says divergence for a
+         * short record that ends in a growing swing, whose end-dominant mode is
+         * oscillatory: flutter */
+        snprintf(fc->outcome, sizeof fc->outcome, "%s",
+                 res.kind == AEROSERV_RESPONSE_DIVERGENCE
+                     ? (res.static_divergence ? "divergence" : "flutter (growing; classified divergence)")
+                 : res.kind == AEROSERV_RESPONSE_LIMIT_CYCLE ? "flutter (limit cycle)"
+                                                             : "flutter");
+        break;
+    default: break;
     }
 }
 
@@ -707,11 +686,15 @@ static int search(fl_ctx *x, int k, fl_case *fc, double u_low, double u_high, do
 {
     fl_search s;
     search_begin(&s, fc, u_low, u_high, tol);
-    while (s.phase != FS_DONE) {
+    while (fs_phase(&s) != FS_DONE) {
         fl_run r;
-        if (run_at(x, k, s.next_u, &r) != 0) return -1;
+        if (run_at(x, k, fs_next_u(&s), &r) != 0) {
+            search_end(&s);
+            return -1;
+        }
         search_feed(x, &s, &r);
     }
+    search_end(&s);
     return 0;
 }
 
@@ -1051,11 +1034,12 @@ static int master_pick(const fl_ctx *x, int r, int *k_out, double *u_out)
         const int begun = m->begun[k];
         if (!begun && (m->open >= m->max_open || k != first_new)) continue;
         if (x->cfg.start_steady && !x->cache[k] && m->computing[k] && m->computing[k] != r + 1) continue;
+        const int phase = fs_phase(s);
         for (int spec = 0; spec <= 1; spec++) {
             double u;
             if (!spec) {
-                u = s->next_u;
-            } else if (begun && s->phase == FS_LOW) {
+                u = fs_next_u(s);
+            } else if (begun && phase == FS_LOW) {
                 u = s->u_high;
             } else {
                 break;
@@ -1064,10 +1048,10 @@ static int master_pick(const fl_ctx *x, int r, int *k_out, double *u_out)
             double rem;
             if (!begun)
                 rem = 1e9;
-            else if (s->phase == FS_LOW || s->phase == FS_HIGH)
+            else if (phase == FS_LOW || phase == FS_HIGH)
                 rem = 1e8;
             else
-                rem = log2(fmax((s->uu - s->us) / s->us / s->tol, 1.0));
+                rem = fs_remaining(s);
             const int better = !found || rem > best_rem || (rem == best_rem && spec < best_spec);
             if (better) {
                 found = 1;
@@ -1176,11 +1160,11 @@ static void master_advance(fl_ctx *x)
         fl_search *s = &m->s[k];
         fl_run r;
         if (!m->begun[k]) {
-            if (!find_done(x, m->fc[k].mach, s->next_u, NULL)) continue;
+            if (!find_done(x, m->fc[k].mach, fs_next_u(s), NULL)) continue;
             master_begin(m, k); /* resumed */
         }
-        while (s->phase != FS_DONE && find_done(x, m->fc[k].mach, s->next_u, &r)) search_feed(x, s, &r);
-        if (s->phase == FS_DONE) master_finished(x, k);
+        while (fs_phase(s) != FS_DONE && find_done(x, m->fc[k].mach, fs_next_u(s), &r)) search_feed(x, s, &r);
+        if (fs_phase(s) == FS_DONE) master_finished(x, k);
     }
     master_dispatch(x);
 }
@@ -1512,6 +1496,7 @@ int cmd_flutter(const app_options *o)
         x.master = &m;
         failed = master_sweep(&x);
         x.master = NULL;
+        for (int k = 0; k < n_mach; k++) search_end(&m.s[k]);
         free(m.s);
         free(m.rk);
     } else {

@@ -23,5 +23,6 @@
 #include "aeroserv/checkpoint.h"
 #include "aeroserv/adaptive.h"
 #include "aeroserv/openloop.h"
+#include "aeroserv/flutter.h"
 
 #endif
