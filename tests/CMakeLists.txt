@@ -77,6 +77,11 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   add_test(NAME example.open_loop_flutter COMMAND example_open_loop 1.9 4 24)
   set_tests_properties(example.open_loop_flutter PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "U 1.9: flutter \\(growing\\), zeta -0\\.0[0-9]+, .*; unstable;")
+  # the flutter speed at one Mach number from the library's search and open-loop runs: the
+  # program's answer for the same set-up (aeroserv flutter, six runs, U_f 1.7352)
+  add_test(NAME example.flutter_boundary COMMAND example_flutter_boundary 0.8 0.05 3)
+  set_tests_properties(example.flutter_boundary PROPERTIES LABELS example
+    PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7352 \\(bracket 1.7131 to 1.7574, 6 runs\\)")
   add_test(NAME example.open_loop_stable COMMAND example_open_loop 1.0 4 24)
   set_tests_properties(example.open_loop_stable PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "U 1: decaying, zeta \\+0\\.[0-9]+, .*; stable;")
