@@ -953,6 +953,7 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         void *buf = NULL;
         size_t bytes = 0;
         cl_seed x;
+        memset(&x, 0, sizeof x);
         if (fmpi_recv(1, &src, &tag, &buf, &bytes) < 0 || tag != CL_TAG_SEED || seed_unpack(buf, bytes, &x) != 0 ||
             x.seed < s0 || x.seed >= s0 + n || have[x.seed - s0]) {
             app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", src, tag, bytes);
