@@ -303,8 +303,8 @@ static int flutter_step(void *user, const ol_run *r, long step)
     char eta[32];
     progress_format_time(rate > 0 ? (double)(r->total - step) / rate : -1, eta, sizeof eta);
     progress_show(&x->prog, 0, "M %g  run %d  U %.5g  step %ld/%ld  period %.2f/%g  inner %d  run ETA %s", x->mach,
-                  x->run_no, x->u, step, r->total, r->hist[(size_t)step * OL_NCOL + OL_WT], r->periods, r->inner_last,
-                  eta);
+                  x->run_no, x->u, step, r->total, (double)step * r->dt / r->period, r->periods,
+                  r->inner_last, eta);
     return 0;
 }
 
@@ -323,15 +323,17 @@ static int grew_before_breakdown(const ol_run *r)
 {
     if (r->rows < 8 || (double)(r->rows - 1) < 0.5 * (double)r->spp) return 0;
     size_t q = r->rows / 4;
-    for (int col = OL_H; col <= OL_ALPHA; col++) {
-        double first = 0, last = 0;
-        for (size_t i = 0; i < r->rows; i++) {
-            double v = fabs(r->hist[i * OL_NCOL + (size_t)col]);
-            if (i < q && v > first) first = v;
-            if (i >= r->rows - q && v > last) last = v;
+    double first[OL_NCOL] = {0}, last[OL_NCOL] = {0}, v[OL_NCOL];
+    for (size_t i = 0; i < r->rows; i++) {
+        ol_row(r, (long)i, v);
+        for (int col = OL_H; col <= OL_ALPHA; col++) {
+            const double a = fabs(v[col]);
+            if (i < q && a > first[col]) first[col] = a;
+            if (i >= r->rows - q && a > last[col]) last[col] = a;
         }
-        if (first > 0 && last >= 5.0 * first) return 1;
     }
+    for (int col = OL_H; col <= OL_ALPHA; col++)
+        if (first[col] > 0 && last[col] >= 5.0 * first[col]) return 1;
     return 0;
 }
 

@@ -176,12 +176,11 @@ int ol_unstable(const ol_run *r)
     return r->unstable;
 }
 
-/* row s of the library's history into the app's (degrees, omega_alpha t/2pi) */
-static void copy_row(ol_run *r, aeroserv_openloop *ol, long s)
+void ol_row(const ol_run *r, long step, double v[OL_NCOL])
 {
     aeroserv_openloop_row w;
-    if (aeroserv_openloop_get_row(ol, s, &w) != AEROSERV_OK) return;
-    double *v = r->hist + (size_t)s * OL_NCOL;
+    memset(&w, 0, sizeof w);
+    aeroserv_openloop_get_row(r->ol, step, &w);
     v[OL_T] = w.t;
     v[OL_WT] = w.t * r->omega_a / (2.0 * PI);
     v[OL_H] = w.h;
@@ -190,13 +189,13 @@ static void copy_row(ol_run *r, aeroserv_openloop *ol, long s)
     v[OL_CL] = w.cl;
     v[OL_CM] = w.cm;
     v[OL_CH] = w.ch;
-    r->rows = (size_t)s + 1;
 }
 
-/* The run is the library's (aeroserv_openloop, include/aeroserv/openloop.h); this keeps
- * the history in the program's units for the files and the callbacks. */
+/* The run is the library's (aeroserv_openloop, include/aeroserv/openloop.h), kept for its
+ * history until ol_run_free. */
 int ol_run_exec(ol_run *r)
 {
+    ol_run_free(r); /* an earlier run of this record */
     const ol_config *cfg = r->cfg;
     r->status = AEROSERV_OK;
     r->msg[0] = '\0';
@@ -233,28 +232,22 @@ int ol_run_exec(ol_run *r)
         snprintf(r->msg, sizeof r->msg, "%s", err[0] ? err : aeroserv_strerror(st));
         return -1;
     }
+    r->ol = ol;
     r->omega_a = aeroserv_openloop_get_omega_alpha(ol);
     r->period = 2.0 * PI / r->omega_a;
     r->dt = aeroserv_openloop_get_dt(ol);
     r->dt_stable = aeroserv_openloop_get_stable_dt(ol);
     r->spp = aeroserv_openloop_get_steps_per_period(ol);
     r->total = aeroserv_openloop_get_total_steps(ol);
-    free(r->hist);
-    r->hist = malloc((size_t)(r->total + 1) * OL_NCOL * sizeof *r->hist);
-    if (!r->hist) {
-        snprintf(r->msg, sizeof r->msg, "out of memory");
-        aeroserv_openloop_destroy(ol);
-        return -1;
-    }
     if (r->restart_path && r->restart_path[0]) {
         if (aeroserv_openloop_checkpoint_read(ol, r->restart_path) != AEROSERV_OK) {
             snprintf(r->msg, sizeof r->msg, "restart: %s", aeroserv_openloop_last_error(ol));
-            aeroserv_openloop_destroy(ol);
+            ol_run_free(r);
             return -1;
         }
         r->step0 = aeroserv_openloop_get_step_count(ol);
     }
-    for (long s = 0; s <= r->step0; s++) copy_row(r, ol, s);
+    r->rows = (size_t)r->step0 + 1;
     r->cpl = aeroserv_openloop_get_coupled(ol);
     if (r->on_step && r->on_step(r->user, r, r->step0)) r->stopped = 1;
     const double t0 = progress_now();
@@ -269,7 +262,7 @@ int ol_run_exec(ol_run *r)
         aeroserv_coupled_report rep;
         aeroserv_coupled_get_report(r->cpl, &rep);
         r->inner_last = rep.inner;
-        copy_row(r, ol, s);
+        r->rows = (size_t)s + 1;
         if (r->checkpoint_path && r->checkpoint_every > 0 && (s % r->checkpoint_every == 0 || s == r->total) &&
             (st = aeroserv_openloop_checkpoint_write(ol, r->checkpoint_path)) != AEROSERV_OK) {
             r->status = st;
@@ -292,14 +285,14 @@ int ol_run_exec(ol_run *r)
         r->unstable = res.unstable;
     }
     r->cpl = NULL;
-    aeroserv_openloop_destroy(ol);
     return r->msg[0] ? 1 : 0;
 }
 
 void ol_run_free(ol_run *r)
 {
-    free(r->hist);
-    r->hist = NULL;
+    aeroserv_openloop_destroy(r->ol);
+    r->ol = NULL;
+    r->cpl = NULL;
     r->rows = 0;
 }
 
@@ -362,7 +355,8 @@ static int openloop_step(void *user, const ol_run *r, long step)
         double el = progress_now() - a->t_start, rate = el > 0 ? (double)(step - r->step0) / el : 0;
         char eta[32];
         progress_format_time(rate > 0 ? (double)(r->total - step) / rate : -1, eta, sizeof eta);
-        const double *v = r->hist + (size_t)step * OL_NCOL;
+        double v[OL_NCOL];
+        ol_row(r, step, v);
         progress_show(&a->prog, step == r->total,
                       "step %ld/%ld  period %.2f/%g  t %.4g  inner %d  alpha %+.3f deg  h/b %+.4f  ETA %s", step,
                       r->total, v[OL_WT], r->periods, v[OL_T], r->inner_last, v[OL_ALPHA], v[OL_H], eta);
@@ -376,7 +370,8 @@ static int write_history(const char *dir, const ol_run *r)
     if (!out_open(&o, dir, "openloop_history.csv")) return -1;
     fprintf(o.f, "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch\n");
     for (size_t k = 0; k < r->rows; k++) {
-        const double *v = r->hist + k * OL_NCOL;
+        double v[OL_NCOL];
+        ol_row(r, (long)k, v);
         fprintf(o.f, "%.10g,%.8f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", v[OL_T], v[OL_WT], v[OL_H], v[OL_ALPHA],
                 v[OL_BETA], v[OL_CL], v[OL_CM], v[OL_CH]);
     }
@@ -553,12 +548,12 @@ int cmd_openloop(const app_options *o)
     } else {
         ADD("  response       not classified (%zu samples)\n", run.rows);
     }
-    double amax = 0, hmax = 0;
+    double amax = 0, hmax = 0, last[OL_NCOL] = {0};
     for (size_t k = 0; k < run.rows; k++) {
-        amax = fmax(amax, fabs(run.hist[k * OL_NCOL + OL_ALPHA]));
-        hmax = fmax(hmax, fabs(run.hist[k * OL_NCOL + OL_H]));
+        ol_row(&run, (long)k, last);
+        amax = fmax(amax, fabs(last[OL_ALPHA]));
+        hmax = fmax(hmax, fabs(last[OL_H]));
     }
-    const double *last = run.hist + (run.rows - 1) * OL_NCOL;
     ADD("  final          omega_alpha t/2pi %.3f: h/b %+.5g, alpha %+.5g deg, beta %+.5g deg; max |h/b| %.4g, "
         "max |alpha| %.4g deg\n",
         last[OL_WT], last[OL_H], last[OL_ALPHA], last[OL_BETA], hmax, amax);

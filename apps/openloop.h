@@ -36,7 +36,7 @@ aeroserv_flow *ol_create_flow(const aeroserv_case *c, const aeroserv_mesh *mesh,
 /* The deformer of [deform] about the elastic axis and the hinge. NULL on error (reported). */
 aeroserv_deformer *ol_create_deformer(const aeroserv_case *c, const aeroserv_mesh *mesh, const ol_config *cfg);
 
-/* Columns of an open-loop history row. */
+/* Columns of an open-loop history row in the program's units (ol_row). */
 enum { OL_T, OL_WT, OL_H, OL_ALPHA, OL_BETA, OL_CL, OL_CM, OL_CH, OL_NCOL };
 
 struct ol_run;
@@ -56,11 +56,11 @@ typedef struct ol_run {
     long checkpoint_every;
     const char *restart_path;     /* openloop: continue from this checkpoint */
     /* results */
-    aeroserv_coupled *cpl;        /* the library run's, alive during the run (for the callback) */
+    aeroserv_openloop *ol;        /* the library's run: its history, until ol_run_free */
+    aeroserv_coupled *cpl;        /* its coupled system, during the run (for the callback) */
     double omega_a, period, dt, dt_stable;
     long spp, total, step0;       /* steps per period, total steps, first step (restart) */
-    double *hist;                 /* (total + 1) x OL_NCOL rows: step 0 .. total */
-    size_t rows;
+    size_t rows;                  /* history rows: step 0 .. the last step done */
     long inner_total;
     long unconverged;             /* dual steps whose inner iterations stopped at the cap */
     int inner_last;
@@ -82,6 +82,10 @@ typedef struct ol_run {
  * r->msg; the history up to it is kept and classified), -1 on a set-up error (r->msg). */
 int ol_run_exec(ol_run *r);
 void ol_run_free(ol_run *r);
+
+/* History row `step` (0 .. r->rows - 1) in the program's units: t, omega_alpha t/2pi, h/b,
+ * alpha and beta in degrees, C_l, C_m, C_h (indexed by OL_*). */
+void ol_row(const ol_run *r, long step, double v[OL_NCOL]);
 
 /* "decaying", "flutter (growing)", "limit cycle", "divergence", "neutral", "unknown". */
 const char *ol_kind_name(aeroserv_response_kind k);
