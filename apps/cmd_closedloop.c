@@ -645,14 +645,13 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
 /* What an ensemble keeps of a seed's run (rank 0 receives it from the rank that ran it). */
 typedef struct cl_seed {
     long seed;
-    int verdict;                   /* CL_SUPPRESSED ... CL_FAILED */
-    double before, peak, end;      /* max |alpha| over the period before the disturbance, first after, last; rad */
-    double t_half;                 /* pitch periods; < 0: not halved */
-    double beta_peak;              /* rad */
+    int verdict;                   /* the envelope's, or CL_FAILED */
+    aeroserv_adaptive_envelope env; /* the library's pitch envelope of the run (before, first_after, last,
+                                       t_half, beta_peak are what an ensemble uses) */
     long unconverged, steps, inner_total;
     double wall_s;
-    long n_env;                    /* pitch periods of the record */
-    double *env;                   /* max |alpha| over each pitch period, rad */
+    long n_per;                    /* pitch periods of the record */
+    double *per;                   /* max |alpha| over each pitch period, rad */
 } cl_seed;
 
 #define CL_SEED_HEAD 12            /* doubles before the envelope in a message */
@@ -678,32 +677,28 @@ static int period_envelope(const cl_cfg *g, const cl_result *r, long *n, double 
 static int seed_from_result(const cl_cfg *g, const cl_result *r, cl_seed *e)
 {
     memset(e, 0, sizeof *e);
-    const aeroserv_adaptive_envelope v = r->env;
     e->seed = (long)g->ap.seed;
-    e->verdict = r->status == AEROSERV_OK ? v.verdict : CL_FAILED;
-    e->before = v.before;
-    e->peak = v.first_after;
-    e->end = v.last;
-    e->t_half = v.t_half;
-    e->beta_peak = v.beta_peak;
+    e->env = r->env;
+    e->verdict = r->status == AEROSERV_OK ? r->env.verdict : CL_FAILED;
     e->unconverged = r->unconverged;
     e->steps = r->nw;
     e->inner_total = r->inner_total;
     e->wall_s = r->wall_s;
-    return period_envelope(g, r, &e->n_env, &e->env);
+    return period_envelope(g, r, &e->n_per, &e->per);
 }
 
 /* A seed's result as doubles (a message between ranks of the same machine kind). */
 static double *seed_pack(const cl_seed *e, size_t *bytes)
 {
-    const size_t n = CL_SEED_HEAD + (size_t)e->n_env;
+    const size_t n = CL_SEED_HEAD + (size_t)e->n_per;
     double *b = malloc(n * sizeof *b);
     if (!b) return NULL;
-    const double head[CL_SEED_HEAD] = {(double)e->seed, e->verdict, e->before, e->peak, e->end, e->t_half,
-                                       e->beta_peak, (double)e->unconverged, (double)e->steps,
-                                       (double)e->inner_total, e->wall_s, (double)e->n_env};
+    const aeroserv_adaptive_envelope *v = &e->env;
+    const double head[CL_SEED_HEAD] = {(double)e->seed, e->verdict, v->before, v->first_after, v->last, v->t_half,
+                                       v->beta_peak, (double)e->unconverged, (double)e->steps,
+                                       (double)e->inner_total, e->wall_s, (double)e->n_per};
     memcpy(b, head, sizeof head);
-    if (e->n_env) memcpy(b + CL_SEED_HEAD, e->env, (size_t)e->n_env * sizeof *b);
+    if (e->n_per) memcpy(b + CL_SEED_HEAD, e->per, (size_t)e->n_per * sizeof *b);
     *bytes = n * sizeof *b;
     return b;
 }
@@ -713,23 +708,24 @@ static int seed_unpack(const void *buf, size_t bytes, cl_seed *e)
     memset(e, 0, sizeof *e);
     if (bytes < CL_SEED_HEAD * sizeof(double) || bytes % sizeof(double)) return -1;
     const double *b = buf;
-    const size_t n_env = bytes / sizeof(double) - CL_SEED_HEAD;
-    if (b[11] != (double)n_env) return -1;
+    const size_t n_per = bytes / sizeof(double) - CL_SEED_HEAD;
+    if (b[11] != (double)n_per) return -1;
     e->seed = (long)b[0];
     e->verdict = (int)b[1];
-    e->before = b[2];
-    e->peak = b[3];
-    e->end = b[4];
-    e->t_half = b[5];
-    e->beta_peak = b[6];
+    e->env.struct_size = sizeof e->env;
+    e->env.before = b[2];
+    e->env.first_after = b[3];
+    e->env.last = b[4];
+    e->env.t_half = b[5];
+    e->env.beta_peak = b[6];
     e->unconverged = (long)b[7];
     e->steps = (long)b[8];
     e->inner_total = (long)b[9];
     e->wall_s = b[10];
-    e->n_env = (long)n_env;
-    e->env = calloc(n_env ? n_env : 1, sizeof *e->env);
-    if (!e->env) return -1;
-    if (n_env) memcpy(e->env, b + CL_SEED_HEAD, n_env * sizeof *e->env);
+    e->n_per = (long)n_per;
+    e->per = calloc(n_per ? n_per : 1, sizeof *e->per);
+    if (!e->per) return -1;
+    if (n_per) memcpy(e->per, b + CL_SEED_HEAD, n_per * sizeof *e->per);
     return 0;
 }
 
@@ -777,7 +773,8 @@ static int write_ensemble_runs(const char *dir, const cl_seed *e, long n)
     for (long i = 0; i < n; i++)
         fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f\n", e[i].seed,
                 verdict_short(e[i].verdict),
-                e[i].before / DEG, e[i].peak / DEG, e[i].end / DEG, e[i].t_half, e[i].beta_peak / DEG,
+                e[i].env.before / DEG, e[i].env.first_after / DEG, e[i].env.last / DEG, e[i].env.t_half,
+                e[i].env.beta_peak / DEG,
                 e[i].unconverged, e[i].steps, e[i].steps ? (double)e[i].inner_total / (double)e[i].steps : 0.0,
                 e[i].wall_s);
     return out_close(&f);
@@ -787,8 +784,8 @@ static int write_ensemble_runs(const char *dir, const cl_seed *e, long n)
  * open loop, each seed */
 static int write_ensemble_envelope(const char *dir, const cl_seed *e, long n, const cl_seed *open)
 {
-    long np = open ? open->n_env : 0;
-    for (long i = 0; i < n; i++) np = e[i].n_env > np ? e[i].n_env : np;
+    long np = open ? open->n_per : 0;
+    for (long i = 0; i < n; i++) np = e[i].n_per > np ? e[i].n_per : np;
     double *x = malloc((n ? (size_t)n : 1) * sizeof *x);
     out_file f;
     if (!x || !out_open(&f, dir, "ensemble_envelope.csv")) {
@@ -802,15 +799,15 @@ static int write_ensemble_envelope(const char *dir, const cl_seed *e, long n, co
     for (long p = 0; p < np; p++) {
         long m = 0;
         for (long i = 0; i < n; i++)
-            if (p < e[i].n_env) x[m++] = e[i].env[p] / DEG;
+            if (p < e[i].n_per) x[m++] = e[i].per[p] / DEG;
         cl_stat s = stat_of(x, m);
         fprintf(f.f, "%ld", p + 1);
         if (m) fprintf(f.f, ",%.8g,%.8g,%.8g,%.8g", s.mean, s.sd, s.min, s.max);
         else fprintf(f.f, ",,,,");
-        if (open && p < open->n_env) fprintf(f.f, ",%.8g", open->env[p] / DEG);
+        if (open && p < open->n_per) fprintf(f.f, ",%.8g", open->per[p] / DEG);
         else fprintf(f.f, ",");
         for (long i = 0; i < n; i++) {
-            if (p < e[i].n_env) fprintf(f.f, ",%.8g", e[i].env[p] / DEG);
+            if (p < e[i].n_per) fprintf(f.f, ",%.8g", e[i].per[p] / DEG);
             else fprintf(f.f, ",");
         }
         fputc('\n', f.f);
@@ -846,10 +843,10 @@ static int write_ensemble_plot(const char *dir, const char *name, long n, int op
 static void seed_line(const cl_seed *e)
 {
     char th[48] = "";
-    if (e->t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->t_half);
+    if (e->env.t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->env.t_half);
     printf("  seed %-6ld %-15s last period %8.4f deg%s; %ld of %ld steps unconverged; %.1f s\n", e->seed,
            verdict_short(e->verdict),
-           e->end / DEG, th, e->unconverged, e->steps, e->wall_s);
+           e->env.last / DEG, th, e->unconverged, e->steps, e->wall_s);
     fflush(stdout);
 }
 
@@ -985,12 +982,13 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         inner += e[i].inner_total;
         wall += e[i].wall_s;
         if (e[i].verdict == CL_FAILED) continue;
-        v[0][nok] = e[i].before;
-        v[1][nok] = e[i].peak;
-        v[2][nok] = e[i].end;
-        v[3][nok] = e[i].end / fmax(e[i].peak, 1e-300);
+        const aeroserv_adaptive_envelope *ev = &e[i].env;
+        v[0][nok] = ev->before;
+        v[1][nok] = ev->first_after;
+        v[2][nok] = ev->last;
+        v[3][nok] = ev->last / fmax(ev->first_after, 1e-300);
         nok++;
-        if (e[i].t_half >= 0) v[4][nh++] = e[i].t_half;
+        if (ev->t_half >= 0) v[4][nh++] = ev->t_half;
     }
     char sum[8192];
     const size_t cap = sizeof sum;
@@ -1013,8 +1011,8 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     stat_line(sum, cap, len, "last / first period after", v[3], nok, 1);
     stat_line(sum, cap, len, "time to halve (periods)", v[4], nh, 1);
     if (g->compare)
-        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n", open.before / DEG,
-            open.peak / DEG, open.end / DEG, verdict_text(open.verdict));
+        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n", open.env.before / DEG,
+            open.env.first_after / DEG, open.env.last / DEG, verdict_text(open.verdict));
     for (int k = 0; k < 5; k++) free(v[k]);
     if (out_write_text(dir, "summary.txt", sum) != 0) goto out;
     if (!o->quiet) {
@@ -1030,10 +1028,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     rc = cnt[CL_FAILED] == 0 && ro.status == AEROSERV_OK ? 0 : 1;
 out:
     if (e)
-        for (long i = 0; i < n; i++) free(e[i].env);
+        for (long i = 0; i < n; i++) free(e[i].per);
     free(e);
     free(have);
-    free(open.env);
+    free(open.per);
     result_free(&ro);
     return rc;
 }
