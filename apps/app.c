@@ -1,6 +1,7 @@
 #include "app.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,6 +114,19 @@ int app_subdir(char *buf, size_t size, const char *dir, const char *name)
         return -1;
     }
     return 0;
+}
+
+int app_check_explicit_step(const aeroserv_case *c, const char *section, const char *key, const char *what, long n,
+                            double span, double dt_stable)
+{
+    const double dt = span / (double)n;
+    if (!(dt_stable > 0) || dt <= dt_stable * (1.0 + 1e-9)) return 0;
+    char origin[512];
+    app_key_origin(c, section, key, origin, sizeof origin);
+    app_error("%s: the time step %s/%ld = %g exceeds the explicit stability limit %g of scheme = explicit (CFL %g of "
+              "[flow]): use %s = 0 (automatic) or at least %.0f",
+              origin, what, n, dt, dt_stable, app_real(c, "flow", "cfl"), key, ceil(span / dt_stable));
+    return -1;
 }
 
 void app_path(char *buf, size_t size, const char *dir, const char *name)

@@ -59,6 +59,12 @@ aeroserv_mesh *app_build_mesh(const aeroserv_case *c);
  * 1 if gnuplot is missing (warned), -1 on failure (reported). */
 int app_gnuplot(const char *script, const char *png_tmp, const char *png);
 
+/* With scheme = explicit: refuse a time step span/n above the flow's stable step dt_stable,
+ * naming the case key [section] key that set n (span is called `what` in the message).
+ * 0 when it is stable, -1 refused (reported). */
+int app_check_explicit_step(const aeroserv_case *c, const char *section, const char *key, const char *what, long n,
+                            double span, double dt_stable);
+
 /* "file:line: [section] key = value" naming where a key's value came from ("command
  * line: ..." or "default: ..." when it was not set in a file). */
 void app_key_origin(const aeroserv_case *c, const char *section, const char *key, char *buf, size_t size);

@@ -1125,14 +1125,8 @@ int cmd_closedloop(const app_options *o)
         goto out;
     }
     g.dt = g.te / (double)g.nps;
-    if (!g.dual && g.dt_stable > 0 && g.dt > g.dt_stable * (1.0 + 1e-9)) {
-        char origin[512];
-        app_key_origin(c, "control", "steps_per_sample", origin, sizeof origin);
-        app_error("%s: the time step T_e/%ld = %g exceeds the explicit stability limit %g of scheme = explicit "
-                  "(CFL %g of [flow]): use steps_per_sample = 0 (automatic) or at least %.0f",
-                  origin, g.nps, g.dt, g.dt_stable, app_real(c, "flow", "cfl"), ceil(g.te / g.dt_stable));
+    if (!g.dual && app_check_explicit_step(c, "control", "steps_per_sample", "T_e", g.nps, g.te, g.dt_stable) != 0)
         goto out;
-    }
     if (o->seeds) {
         int erc = run_ensemble(o, c, &g, dir, &prog, rank, size);
         ensemble_done = erc >= 0;

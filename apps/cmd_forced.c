@@ -318,14 +318,8 @@ int cmd_forced(const app_options *o)
         spc = s < 1 ? 1 : (long)s;
     }
     const double dt = period / (double)spc;
-    if (!dual && dt > dt_stable * (1.0 + 1e-9)) {
-        char origin[512];
-        app_key_origin(c, "motion", "steps_per_cycle", origin, sizeof origin);
-        app_error("%s: the time step period/%ld = %g exceeds the explicit stability limit %g of scheme = explicit "
-                  "(CFL %g of [flow]): use steps_per_cycle = 0 (automatic) or at least %.0f",
-                  origin, spc, dt, dt_stable, app_real(c, "flow", "cfl"), ceil(period / dt_stable));
+    if (!dual && app_check_explicit_step(c, "motion", "steps_per_cycle", "period", spc, period, dt_stable) != 0)
         goto out;
-    }
     const long total = cycles * spc;
     if (total > 20000000L) {
         app_error("%ld cycles of %ld steps: too many steps (at most 20000000)", cycles, spc);
