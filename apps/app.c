@@ -306,7 +306,7 @@ aeroserv_structure *app_create_structure(const aeroserv_case *c, const aeroserv_
         if (err)
             snprintf(err, err_size, "%s", msg);
         else
-            app_refusal(c, AEROSERV_CASE_BIND_STRUCTURE, field, msg);
+            app_refusal(c, sp->flap_servo ? AEROSERV_CASE_BIND_STRUCTURE_SERVO : AEROSERV_CASE_BIND_STRUCTURE, field, msg);
         return NULL;
     }
     return s;

@@ -103,7 +103,7 @@ static void read_structure(const aeroserv_case *c, cl_cfg *g)
 {
     aeroserv_structure_params *sp = &g->sp;
     aeroserv_case_get_structure_params(c, sp);
-    sp->n_dof = 2; /* the flap is driven by the actuator: flap inertia neglected */
+    if (!sp->flap_servo) sp->n_dof = 2; /* kinematic: the flap is the actuator's output, its inertia neglected */
     g->x_ea = 0.5 * (1.0 + sp->a);
     g->x_hinge = 0.5 * (1.0 + sp->c_beta);
 }
@@ -341,6 +341,7 @@ static int write_samples(const char *dir, const cl_cfg *g, const cl_result *r, c
                  "prediction_error,gain_norm,saturated,disturbed");
     for (int j = 0; j < nt; j++) fprintf(f.f, ",%s_%d", j < nt / 2 ? "a" : "b", j < nt / 2 ? j + 1 : j - nt / 2 + 1);
     if (o) fprintf(f.f, ",y_filtered_open,h_over_b_open,alpha_deg_open");
+    fprintf(f.f, ",beta_actuator_deg");
     fputc('\n', f.f);
     for (long k = 0; k < r->ns; k++) {
         const aeroserv_adaptive_sample *s = &r->s[k];
@@ -352,6 +353,7 @@ static int write_samples(const char *dir, const cl_cfg *g, const cl_result *r, c
             fprintf(f.f, ",%.10g,%.10g,%.10g", o->s[k].y_filtered, o->s[k].h, o->s[k].alpha / DEG);
         else if (o)
             fprintf(f.f, ",,,");
+        fprintf(f.f, ",%.10g", s->beta_actuator / DEG);
         fputc('\n', f.f);
     }
     return out_close(&f);
@@ -363,11 +365,13 @@ static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, con
     if (!out_open(&f, dir, "closedloop_steps.csv")) return -1;
     fprintf(f.f, "step,t,omega_t_over_2pi,h_over_b,alpha_deg,beta_deg,command_deg,y,y_filtered");
     if (o) fprintf(f.f, ",h_over_b_open,alpha_deg_open,y_filtered_open");
-    fprintf(f.f, ",ch,beta_rate_deg,torque_coeff,power_coeff");
+    fprintf(f.f, ",ch,beta_rate_deg,torque_coeff,power_coeff,beta_actuator_deg");
     fputc('\n', f.f);
     fprintf(f.f, "0,0,0.00000000,0,0,0,0,%.10g,%.10g", r->ns ? r->s[0].y : 0.0, r->ns ? r->s[0].y_filtered : 0.0);
     if (o) fprintf(f.f, ",0,0,%.10g", o->ns ? o->s[0].y_filtered : 0.0);
-    fprintf(f.f, ",%.10g,0,%.10g,0", r->ns ? r->s[0].ch : 0.0, r->ns ? -g->sp.eta * r->s[0].ch : 0.0);
+    /* at rest: the kinematic flap's torque balances eta C_h; the servo's spring is unstretched */
+    const double tq0 = r->ns && !g->sp.flap_servo ? -g->sp.eta * r->s[0].ch : 0.0;
+    fprintf(f.f, ",%.10g,0,%.10g,0,0", r->ns ? r->s[0].ch : 0.0, tq0);
     fputc('\n', f.f);
     for (long i = 0; i < r->nw; i++) {
         const aeroserv_adaptive_step_record *w = &r->w[i];
@@ -377,8 +381,8 @@ static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, con
             fprintf(f.f, ",%.10g,%.10g,%.10g", o->w[i].h, o->w[i].alpha / DEG, o->w[i].y_filtered);
         else if (o)
             fprintf(f.f, ",,,");
-        const double tq = -g->sp.eta * w->ch;
-        fprintf(f.f, ",%.10g,%.10g,%.10g,%.10g", w->ch, w->beta_rate / DEG, tq, tq * w->beta_rate);
+        fprintf(f.f, ",%.10g,%.10g,%.10g,%.10g,%.10g", w->ch, w->beta_rate / DEG, w->torque,
+                w->torque * w->actuator_rate, w->beta_actuator / DEG);
         fputc('\n', f.f);
     }
     return out_close(&f);
@@ -463,10 +467,19 @@ static void setup_lines(char *sum, size_t cap, size_t *len, const aeroserv_case 
     ADD("  mesh           %zu nodes, %zu cells, %zu wall nodes\n", g->nc.n_nodes, g->nc.n_cells, g->nc.n_wall_nodes);
     ADD("  flight         M %g, U %g, mu %g, omega_alpha %.6g (flow time), pitch period %.6g\n", g->mach,
         g->sp.u_reduced, g->sp.mu, g->omega_a, g->period);
-    ADD("  section        2 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
-        "(x = %.4g c), driven by the actuator\n",
-        g->sp.a, g->sp.x_alpha, g->sp.r_alpha2, g->sp.omega_h_ratio, g->sp.c_beta, g->x_hinge);
-    if (g->sp.eta != 1.0)
+    if (g->sp.flap_servo) {
+        ADD("  section        3 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
+            "(x = %.4g c), x_beta %g, r_beta2 %g\n",
+            g->sp.a, g->sp.x_alpha, g->sp.r_alpha2, g->sp.omega_h_ratio, g->sp.c_beta, g->x_hinge, g->sp.x_beta,
+            g->sp.r_beta2);
+        ADD("  servo          omega_s/omega_alpha %g, zeta_s %g, eta %g: the flap on the servo, loaded by eta C_h\n",
+            g->sp.omega_beta_ratio, g->sp.zeta_beta, g->sp.eta);
+    } else {
+        ADD("  section        2 DOF: a %g, x_alpha %g, r_alpha2 %g, omega_h/omega_alpha %g; flap hinge c_beta %g "
+            "(x = %.4g c), driven by the actuator\n",
+            g->sp.a, g->sp.x_alpha, g->sp.r_alpha2, g->sp.omega_h_ratio, g->sp.c_beta, g->x_hinge);
+    }
+    if (g->sp.eta != 1.0 && !g->sp.flap_servo)
         ADD("  eta            %g: no effect on the motion (the 2-DOF equations have no hinge-moment equation; the flap "
             "is kinematic); it scales the actuator torque\n",
             g->sp.eta);
@@ -550,10 +563,15 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
         const double cft = app_real(c, "control", "chord_ft"), aft = app_real(c, "control", "a_inf_ft_s");
         const double rho = app_real(c, "control", "rho_slug_ft3"), uft = g->mach * aft;
         const double q = 0.5 * rho * uft * uft, tq = q * cft * cft, pw = q * cft * aft, rate = aft / cft / DEG;
-        ADD("  actuator loads kinematic flap: the torque balances the aerodynamic hinge moment eta C_h (eta %g; flap "
-            "inertia not included)\n",
-            l->eta);
-        ADD("                 C_h peak %.4g, RMS %.4g; torque C_T = -eta C_h peak %.4g, RMS %.4g; power C_T dbeta/dt "
+        if (g->sp.flap_servo)
+            ADD("  actuator loads servo: the torque of the servo's spring and damper on the flap (eta %g; flap inertia "
+                "included)\n",
+                l->eta);
+        else
+            ADD("  actuator loads kinematic flap: the torque balances the aerodynamic hinge moment eta C_h (eta %g; "
+                "flap inertia not included)\n",
+                l->eta);
+        ADD("                 C_h peak %.4g, RMS %.4g; torque C_T peak %.4g, RMS %.4g; power C_T dbeta_a/dt "
             "peak %.3g, RMS %.3g, mean %+.3g (per q c^2, q c^2 a/c)\n",
             l->ch_peak, l->ch_rms, l->torque_peak, l->torque_rms, l->power_peak, l->power_rms, l->power_mean);
         ADD("                 for c = %g ft, a = %g ft/s, rho = %g slug/ft^3 (q = %.4g lbf/ft^2): torque peak %.4g, RMS "
@@ -999,7 +1017,7 @@ int cmd_closedloop(const app_options *o)
         const char *file = NULL;
         long line = 0;
         if (aeroserv_case_get_source(c, "structure", "n_dof", &file, &line) == AEROSERV_OK && line > 0 &&
-            app_int(c, "structure", "n_dof") != 2) {
+            app_int(c, "structure", "n_dof") != 2 && !g.sp.flap_servo) {
             char origin[1024];
             app_key_origin(c, "structure", "n_dof", origin, sizeof origin);
             app_error("warning: %s ignored: closedloop drives the flap of the 2-DOF section by the actuator", origin);

@@ -68,7 +68,7 @@ typedef struct aeroserv_adaptive aeroserv_adaptive;
  *        (docs/checkpoint.md, "Adaptive-loop state").
  * @since 0.1
  */
-#define AEROSERV_ADAPTIVE_CHECKPOINT_VERSION 3
+#define AEROSERV_ADAPTIVE_CHECKPOINT_VERSION 4
 
 /** @brief Largest number of ARMA coefficients a sample record's estimate can hold (4 M for M = 16). @since 0.1 */
 #define AEROSERV_ADAPTIVE_MAX_THETA 64
@@ -123,7 +123,10 @@ typedef enum aeroserv_adaptive_phase {
 typedef struct aeroserv_adaptive_params {
     size_t struct_size;             ///< set by params_init; fields beyond it are not read
     aeroserv_coupled *coupled;      ///< coupled system (borrowed, must outlive the loop; required)
-    const aeroserv_structure *structure; ///< its structure (borrowed; 2 DOF; gives omega_alpha; required)
+    const aeroserv_structure *structure; ///< its structure (borrowed; required; gives omega_alpha): 2 DOF for
+                                         ///< the kinematic actuator (the flap prescribed), or 3 DOF with
+                                         ///< flap_servo for the servo actuator (the actuator output drives
+                                         ///< the servo, docs/closed-loop.md §4.2)
     double dt;                      ///< the coupled system's time step, flow time, > 0 (required; checked at the first step)
     double t_e;                     ///< sampling time, flow time; 0 (default) = 0.4 pi / omega_alpha; rounded to a multiple of dt
     double sensor_x;                ///< sensor chord station x/c (default 1: the trailing edge)
@@ -177,6 +180,8 @@ typedef struct aeroserv_adaptive_sample {
     double theta[AEROSERV_ADAPTIVE_MAX_THETA]; ///< estimate after the update: a_1..a_2M, b_1..b_2M
     double ch;                ///< aerodynamic hinge-moment coefficient C_h at the instant (about the hinge,
                               ///< positive trailing edge down, per q_inf c^2) @since 0.3
+    double beta_actuator;     ///< actuator output at the instant, rad: the flap angle with the kinematic
+                              ///< actuator, the servo's reference with the servo @since 0.3
 } aeroserv_adaptive_sample;
 
 /** @brief The state at the end of one flow step. @since 0.1 */
@@ -192,6 +197,13 @@ typedef struct aeroserv_adaptive_step_record {
     double ch;        ///< aerodynamic hinge-moment coefficient C_h at the end of the step @since 0.3
     double beta_rate; ///< mean flap rate over the step, (beta_end - beta_start)/dt, rad per flow time
                       ///< (exact for the rate-limited actuator without lag) @since 0.3
+    double beta_actuator; ///< actuator output at the end of the step, rad (= beta when kinematic) @since 0.3
+    double actuator_rate; ///< its mean rate over the step, rad per flow time (= beta_rate when kinematic)
+                          ///< @since 0.3
+    double torque;    ///< the actuator's torque on the flap at the end of the step as a hinge-moment
+                      ///< coefficient C_T (per q_inf c^2, the sign of C_h): -eta C_h when kinematic,
+                      ///< the servo's spring and damper force with the servo
+                      ///< (aeroserv_structure_get_servo_torque) @since 0.3
 } aeroserv_adaptive_step_record;
 
 /**
@@ -377,18 +389,20 @@ typedef struct aeroserv_adaptive_loads {
     double eta;          /**< the structure's hinge-moment correction factor */
     double ch_peak;      /**< max |C_h| (aerodynamic hinge moment per q_inf c^2, positive trailing edge down) */
     double ch_rms;       /**< its root mean square over the steps */
-    double torque_peak;  /**< max |C_T|, C_T = -eta C_h: the actuator's torque on the flap per q_inf c^2 */
+    double torque_peak;  /**< max |C_T| (the step records' torque: -eta C_h kinematic, the servo's force
+                              with the servo): the actuator's torque on the flap per q_inf c^2 */
     double torque_rms;   /**< its root mean square */
     double rate_peak;    /**< max |dbeta/dt| over the steps, rad per flow time */
-    double power_peak;   /**< max |C_P|, C_P = C_T dbeta/dt per q_inf c^2 a_inf/c: power into the flap */
+    double power_peak;   /**< max |C_P|, C_P = C_T dbeta_a/dt per q_inf c^2 a_inf/c: the actuator's output
+                              power (beta_a its output: the flap itself when kinematic) */
     double power_rms;    /**< its root mean square */
     double power_mean;   /**< its mean: > 0 the actuator drives the flap against the air on average,
                               < 0 the air does work on the actuator (aerodynamic damping of the flap) */
 } aeroserv_adaptive_loads;
 
 /**
- * @brief The actuator loads of the record so far: C_h, the torque C_T = -eta C_h and the power
- *        C_T dbeta/dt of every step record, their peaks and RMS.
+ * @brief The actuator loads of the record so far: C_h, the torque C_T of every step record
+ *        and the power C_T dbeta_a/dt, their peaks and RMS.
  * @param[in] a the loop. @param[out] l the loads (set l->struct_size first).
  * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer, struct_size too small).
  * @note Const getter. @since 0.3

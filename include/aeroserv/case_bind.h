@@ -61,7 +61,11 @@ typedef enum aeroserv_case_binding {
     AEROSERV_CASE_BIND_LINFLUTTER = 7,
     /** aeroserv_forced_params from [motion]: omega = 2 k M of [flow] mach, the angles in
      *  radians. */
-    AEROSERV_CASE_BIND_FORCED = 8
+    AEROSERV_CASE_BIND_FORCED = 8,
+    /** aeroserv_structure_params of a case with [control] actuator = servo: as
+     *  AEROSERV_CASE_BIND_STRUCTURE, with 3 DOF, flap_servo set and the flap's spring and
+     *  damper the servo's ([control] servo_omega_ratio, servo_zeta). @since 0.3 */
+    AEROSERV_CASE_BIND_STRUCTURE_SERVO = 9
 } aeroserv_case_binding;
 
 /**
@@ -84,7 +88,9 @@ AEROSERV_API aeroserv_status aeroserv_case_get_deformer_params(const aeroserv_ca
                                                                aeroserv_case_binding binding,
                                                                aeroserv_deformer_params *p);
 
-/** @brief Typical-section parameters of [structure] at the Mach number of [flow].
+/** @brief Typical-section parameters of [structure] at the Mach number of [flow]; with
+ *  [control] actuator = servo, 3 DOF with flap_servo and the servo's spring and damper
+ *  (their refusals map through AEROSERV_CASE_BIND_STRUCTURE_SERVO).
  *  @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG. @since 0.3 */
 AEROSERV_API aeroserv_status aeroserv_case_get_structure_params(const aeroserv_case *c,
                                                                 aeroserv_structure_params *p);

@@ -143,6 +143,22 @@ AEROSERV_API aeroserv_status aeroserv_coupled_set_flap(aeroserv_coupled *c, doub
 AEROSERV_API aeroserv_status aeroserv_coupled_get_flap(const aeroserv_coupled *c, double *beta);
 
 /**
+ * @brief The servo's reference over the next step, for a structure with flap_servo: the
+ *        actuator output (beta_a, beta_a') now and at the end of the next step, both radians
+ *        and radians per flow time. Within the step both are interpolated linearly; after it
+ *        @p next is the reference of the new instant (the sensor's acceleration uses it). Not
+ *        part of the coupled checkpoint: set it again after a restart (the adaptive loop does,
+ *        from its actuator's state). Without a servo the call is refused.
+ * @param[in,out] c handle. @param[in] now (beta_a, beta_a') at the current instant.
+ * @param[in] next (beta_a, beta_a') at the end of the next step.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL); AEROSERV_ERR_STATE (no servo);
+ *         AEROSERV_ERR_OUT_OF_RANGE (not finite).
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_set_servo(aeroserv_coupled *c, const double now[2],
+                                                        const double next[2]);
+
+/**
  * @brief One coupled time step.
  * @param[in,out] c handle.
  * @return AEROSERV_OK; a flow failure (AEROSERV_ERR_NONPHYSICAL ... with the flow's message,

@@ -56,6 +56,16 @@ typedef struct aeroserv_structure_params {
      *  this struct (a static string, spelt as here), else NULL; the case binding maps it to
      *  a case key (aeroserv_case_key_of). Default NULL. @since 0.3 */
     const char **error_field;
+    /** 3-DOF only: the flap's spring and damper (omega_beta_ratio, zeta_beta) are a servo's,
+     *  acting between the flap and the actuator output beta_a instead of the airfoil: the flap
+     *  equation gains omega_alpha^2 K_beta beta_a + C_beta beta_a', beta_a and beta_a' passed
+     *  as the @p beta argument of aeroserv_structure_get_derivative() (docs/closed-loop.md
+     *  §4.2). Default 0 (a flap spring to the airfoil). @since 0.3 */
+    int flap_servo;
+    /** 3-DOF only: plunge and pitch held (the section clamped, the flap free: an actuator on a
+     *  test stand); their rates and accelerations are zero, the flap row alone is solved.
+     *  Default 0. @since 0.3 */
+    int hold_section;
 } aeroserv_structure_params;
 
 /** @brief Aerodynamic coefficients acting on the section (docs/theory.md §1 signs). */
@@ -98,6 +108,23 @@ AEROSERV_API double aeroserv_structure_get_omega_alpha(const aeroserv_structure 
  *  @param[in] s the model. @return M; 0 for NULL. @since 0.3 */
 AEROSERV_API double aeroserv_structure_get_mach(const aeroserv_structure *s);
 
+/** @brief Whether the model's flap is driven by a servo (flap_servo set on a 3-DOF model).
+ *  @param s the model (NULL: 0). @since 0.3 */
+AEROSERV_API int aeroserv_structure_has_servo(const aeroserv_structure *s);
+
+/**
+ * @brief The torque a servo applies to the flap, as a hinge-moment coefficient (per q_inf
+ *        c^2, positive trailing edge down, the sign of C_h): C_T = (omega_alpha^2 K_beta
+ *        (beta_a - beta) + C_beta (beta_a' - beta')) / (8 M^2/(pi mu)). In a steady state it
+ *        balances the aerodynamic load: C_T = -eta C_h.
+ * @param[in] s the model (3-DOF with flap_servo). @param[in] x state (q, q').
+ * @param[in] beta_a the actuator output (beta_a, beta_a'). @param[out] ct the torque.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer, or no servo).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_structure_get_servo_torque(const aeroserv_structure *s, const double *x,
+                                                                 const double *beta_a, double *ct);
+
 /** @brief The hinge-moment correction factor eta of the model (the aerodynamic hinge moment
  *  the flap feels is eta C_h). @param[in] s the model. @return eta; 0 for NULL. @since 0.3 */
 AEROSERV_API double aeroserv_structure_get_eta(const aeroserv_structure *s);
@@ -121,7 +148,9 @@ AEROSERV_API aeroserv_status aeroserv_structure_get_frequencies(const aeroserv_s
  * @param[in]  loads aerodynamic coefficients (NULL = none: free vibration in vacuum).
  * @param[in]  beta  2-DOF model: prescribed flap angle, velocity and acceleration
  *                   (beta, beta', beta''), used only for the flap's inertial coupling when
- *                   the model has n_dof = 2 and flap_inertia is set; may be NULL.
+ *                   the model has n_dof = 2 and flap_inertia is set; 3-DOF model with
+ *                   flap_servo: the actuator output (beta_a, beta_a'), the servo's reference
+ *                   (NULL: beta_a = 0). May be NULL.
  * @param[out] xdot  derivative.
  * @return AEROSERV_OK, AEROSERV_ERR_INVALID_ARG.
  * @note Thread-safe for distinct outputs (reads the model only). @since 0.1

@@ -49,7 +49,26 @@ struct aeroserv_adaptive {
     aeroserv_adaptive_step_record *steps;
     long cap_samples, cap_steps;
     double *part;                /* checkpoint: one part's state (the longest of the four) */
+    int servo;                   /* the structure's flap is a servo's: the actuator drives its reference */
 };
+
+/* The servo's reference at the current instant: the actuator's output and rate (also after a
+ * restart: the coupled checkpoint does not carry it). */
+static aeroserv_status set_servo_now(aeroserv_adaptive *a)
+{
+    double now[2] = {0, 0};
+    aeroserv_actuator_get_state(a->act, &now[0], &now[1], NULL);
+    return aeroserv_coupled_set_servo(a->cpl, now, now);
+}
+
+/* The flap angle at the current instant: the structure's with the servo, else the actuator's. */
+static double flap_now(const aeroserv_adaptive *a)
+{
+    double b = 0;
+    if (a->servo) aeroserv_coupled_get_flap(a->cpl, &b);
+    else aeroserv_actuator_get_state(a->act, &b, NULL, NULL);
+    return b;
+}
 
 aeroserv_status aeroserv_adaptive_get_loads(const aeroserv_adaptive *a, aeroserv_adaptive_loads *out)
 {
@@ -63,7 +82,7 @@ aeroserv_status aeroserv_adaptive_get_loads(const aeroserv_adaptive *a, aeroserv
     double s_ch = 0, s_t = 0, s_p = 0, s_p2 = 0;
     for (long i = 0; i < a->nstep; i++) {
         const aeroserv_adaptive_step_record *r = &a->steps[i];
-        const double torque = -l.eta * r->ch, power = torque * r->beta_rate;
+        const double torque = r->torque, power = torque * r->actuator_rate;
         l.ch_peak = fmax(l.ch_peak, fabs(r->ch));
         l.torque_peak = fmax(l.torque_peak, fabs(torque));
         l.rate_peak = fmax(l.rate_peak, fabs(r->beta_rate));
@@ -110,7 +129,7 @@ aeroserv_status aeroserv_adaptive_get_envelope(const aeroserv_adaptive *a, aeros
     }
     for (long k = 0; k < ns; k++) {
         e.saturated += a->samples[k].saturated;
-        e.at_limit += fabs(a->samples[k].beta) >= a->p.beta_max * (1 - 1e-12);
+        e.at_limit += fabs(a->samples[k].beta_actuator) >= a->p.beta_max * (1 - 1e-12);
     }
     if (have_dist && e.first_after > 0) {
         /* the last step above first_after / 2: the envelope stays below it afterwards */
@@ -212,10 +231,10 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
         goto fail;
     }
     const int ndof = aeroserv_structure_get_ndof(p.structure);
-    if (ndof != 2) {
+    if (ndof != 2 && !aeroserv_structure_has_servo(p.structure)) {
         st = aeroserv__fail(&err, AEROSERV_ERR_STATE,
-                            "adaptive: the structure has %d degrees of freedom: the actuator drives the flap of a "
-                            "2-DOF structure",
+                            "adaptive: the structure has %d degrees of freedom and no servo: the actuator drives "
+                            "the flap of a 2-DOF structure, or the servo of a 3-DOF one (flap_servo)",
                             ndof);
         goto fail;
     }
@@ -372,6 +391,11 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
             goto fail;
         }
     }
+    a->servo = aeroserv_structure_has_servo(p.structure);
+    if (a->servo && (st = set_servo_now(a)) != AEROSERV_OK) {
+        st = aeroserv__fail(&err, st, "adaptive: %s", aeroserv_coupled_last_error(a->cpl));
+        goto fail;
+    }
     a->failed = AEROSERV_OK;
     *out = a;
     return AEROSERV_OK;
@@ -424,7 +448,7 @@ static double norm2(const double *v, int n)
 
 static aeroserv_status apply_disturbance(aeroserv_adaptive *a)
 {
-    double q[2], qd[2], d[2] = {0, 0};
+    double q[3] = {0, 0, 0}, qd[3] = {0, 0, 0}, d[3] = {0, 0, 0};
     const double size = a->p.disturbance_size, wa = a->omega_alpha;
     aeroserv_status st = AEROSERV_OK;
     switch (a->p.disturbance) {
@@ -528,9 +552,10 @@ static aeroserv_status sample(aeroserv_adaptive *a)
     a->command = u;
     a->u_prev = u;
 
-    double q[2] = {0, 0};
+    double q[3] = {0, 0, 0};
     aeroserv_coupled_get_state(a->cpl, q, NULL);
-    aeroserv_actuator_get_state(a->act, &r->beta, NULL, NULL);
+    aeroserv_actuator_get_state(a->act, &r->beta_actuator, NULL, NULL);
+    r->beta = flap_now(a);
     r->h = q[0];
     r->alpha = q[1];
     aeroserv_coupled_report rep;
@@ -566,11 +591,15 @@ aeroserv_status aeroserv_adaptive_step(aeroserv_adaptive *a)
 
     aeroserv_coupled_get_report(a->cpl, &rep);
     const double t_before = rep.time;
-    double beta = 0, beta_before = 0;
-    aeroserv_coupled_get_flap(a->cpl, &beta_before);
-    st = aeroserv_actuator_step(a->act, a->command, a->p.dt, &beta, NULL);
+    double beta_a = 0, act_before[2] = {0, 0}, act_after[2] = {0, 0};
+    const double beta_before = flap_now(a);
+    aeroserv_actuator_get_state(a->act, &act_before[0], &act_before[1], NULL);
+    st = aeroserv_actuator_step(a->act, a->command, a->p.dt, &beta_a, NULL);
     if (st != AEROSERV_OK) return fail_step(a, st, "actuator: ", aeroserv_actuator_last_error(a->act));
-    if ((st = aeroserv_coupled_set_flap(a->cpl, beta)) != AEROSERV_OK || (st = aeroserv_coupled_step(a->cpl)) != AEROSERV_OK)
+    aeroserv_actuator_get_state(a->act, &act_after[0], &act_after[1], NULL);
+    /* kinematic: the flap is the actuator's output; servo: the output is the servo's reference */
+    st = a->servo ? aeroserv_coupled_set_servo(a->cpl, act_before, act_after) : aeroserv_coupled_set_flap(a->cpl, beta_a);
+    if (st != AEROSERV_OK || (st = aeroserv_coupled_step(a->cpl)) != AEROSERV_OK)
         return fail_step(a, st, "", aeroserv_coupled_last_error(a->cpl));
     aeroserv_coupled_get_report(a->cpl, &rep);
     const double dt_done = rep.time - t_before;
@@ -584,22 +613,31 @@ aeroserv_status aeroserv_adaptive_step(aeroserv_adaptive *a)
     }
     if ((st = measure(a)) != AEROSERV_OK) return st;
     aeroserv_adaptive_step_record *s = &a->steps[a->nstep];
-    double q[2] = {0, 0};
+    double q[3] = {0, 0, 0};
     aeroserv_coupled_get_state(a->cpl, q, NULL);
     a->nstep++;
     s->step = a->nstep;
     s->t = rep.time - a->t0;
     s->h = q[0];
     s->alpha = q[1];
-    s->beta = beta;
+    s->beta = flap_now(a);
     s->command = a->command;
     s->y = a->y_raw;
     s->y_filtered = a->y_filt;
-    s->beta_rate = (beta - beta_before) / a->p.dt;
+    s->beta_rate = (s->beta - beta_before) / a->p.dt;
+    s->beta_actuator = beta_a;
+    s->actuator_rate = (beta_a - act_before[0]) / a->p.dt;
     aeroserv_flow_loads L;
     memset(&L, 0, sizeof L);
     aeroserv_coupled_get_loads(a->cpl, &L);
     s->ch = L.ch;
+    if (a->servo) {
+        double xs[6] = {0, 0, 0, 0, 0, 0};
+        aeroserv_coupled_get_state(a->cpl, xs, xs + 3);
+        aeroserv_structure_get_servo_torque(a->p.structure, xs, act_after, &s->torque);
+    } else {
+        s->torque = -aeroserv_structure_get_eta(a->p.structure) * L.ch;
+    }
     return AEROSERV_OK;
 }
 
@@ -646,8 +684,8 @@ aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, lo
 #define ADP_MAGIC_SIZE 16
 #define ADP_HEADER 64
 #define ADP_SCALARS 9  /* started, failed, rng, t0, y_raw, y_filt, command, u_prev, reserved */
-#define ADP_SAMPLE_FIXED 16
-#define ADP_STEP_VALUES 10
+#define ADP_SAMPLE_FIXED 17
+#define ADP_STEP_VALUES 13
 #define ADP_PARTS 4
 
 /* Header offsets. */
@@ -664,14 +702,14 @@ enum {
 
 /* The configuration a checkpoint must have been written with (max_samples, the record
  * capacity, may differ). */
-enum { ADP_NCFG = 24 };
+enum { ADP_NCFG = 25 };
 static const char CFG_NAME[ADP_NCFG][20] = {
     "omega_alpha", "dt", "t_e", "steps_per_sample", "cutoff", "sensor_x", "filter_order",
     "n_modes", "lambda", "p0", "r_u", "beta_max", "rate_max", "tau",
     "learning_samples", "random_amplitude", "seed", "disturbance_sample", "disturbance", "disturbance_size",
-    "open_loop", "filter_model", "filter_rate", "sensor"};
+    "open_loop", "filter_model", "filter_rate", "sensor", "servo"};
 /* 1: an integer, 2: unsigned, 0: a double */
-static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1, 1};
+static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1, 1, 1};
 static const char PART_NAME[ADP_PARTS][12] = {"filter", "estimator", "controller", "actuator"};
 
 
@@ -710,6 +748,7 @@ static void config_values(const aeroserv_adaptive *a, uint64_t v[ADP_NCFG])
     v[21] = of_int((long long)p->filter_model);
     v[22] = of_int(a->rate);
     v[23] = of_int((long long)p->sensor);
+    v[24] = of_int(a->servo);
 }
 
 static void part_lengths(const aeroserv_adaptive *a, size_t len[ADP_PARTS])
@@ -825,6 +864,7 @@ static void serialise(aeroserv_adaptive *a, unsigned char *buf, const void *user
         wi(&w, r->disturbed);
         wi(&w, r->n_theta);
         wf(&w, r->ch);
+        wf(&w, r->beta_actuator);
         for (int j = 0; j < a->n_theta; j++) wf(&w, r->theta[j]);
     }
     for (long i = 0; i < a->nstep; i++) {
@@ -839,6 +879,9 @@ static void serialise(aeroserv_adaptive *a, unsigned char *buf, const void *user
         wf(&w, s->y_filtered);
         wf(&w, s->ch);
         wf(&w, s->beta_rate);
+        wf(&w, s->beta_actuator);
+        wf(&w, s->actuator_rate);
+        wf(&w, s->torque);
     }
     if (user_size) memcpy(w.p, user_blob, user_size);
 }
@@ -916,6 +959,11 @@ static aeroserv_status check_blob(void *user, const unsigned char *b, size_t n, 
         BAD(AEROSERV_ERR_PARSE,
             "%s: adaptive-loop state version 2: its records carry no hinge moment and flap rate (before "
             "libaeroserv 0.3); it cannot be continued: start the run afresh",
+            path);
+    if (version == 3)
+        BAD(AEROSERV_ERR_PARSE,
+            "%s: adaptive-loop state version 3: its records carry no actuator output and torque (before the servo "
+            "actuator of libaeroserv 0.3); it cannot be continued: start the run afresh",
             path);
     if (get_u32(b + AH_NCFG) != ADP_NCFG)
         BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state holds %u configuration values, %d expected", path,
@@ -1049,6 +1097,7 @@ static void apply_blob(void *user, const unsigned char *b, size_t n)
         s->disturbed = (int)ri(&r);
         s->n_theta = (int)ri(&r);
         s->ch = rf(&r);
+        s->beta_actuator = rf(&r);
         for (int j = 0; j < a->n_theta; j++) s->theta[j] = rf(&r);
     }
     for (long i = 0; i < nw; i++) {
@@ -1063,6 +1112,9 @@ static void apply_blob(void *user, const unsigned char *b, size_t n)
         s->y_filtered = rf(&r);
         s->ch = rf(&r);
         s->beta_rate = rf(&r);
+        s->beta_actuator = rf(&r);
+        s->actuator_rate = rf(&r);
+        s->torque = rf(&r);
     }
     if (ub) memcpy(x->user_blob, r.p, (size_t)ub);
     aeroserv__err_clear(&a->err);
@@ -1081,5 +1133,7 @@ aeroserv_status aeroserv_adaptive_checkpoint_read(aeroserv_adaptive *a, const ch
     aeroserv__err_init(&e, NULL, NULL);
     aeroserv_status st = aeroserv__checkpoint_read_checked(a->cpl, path, check_blob, apply_blob, &x, &e);
     if (st != AEROSERV_OK) return aeroserv__fail(&a->err, st, "adaptive: %s", e.text);
+    if (a->servo && (st = set_servo_now(a)) != AEROSERV_OK)
+        return aeroserv__fail(&a->err, st, "adaptive: %s", aeroserv_coupled_last_error(a->cpl));
     return AEROSERV_OK;
 }

@@ -150,6 +150,22 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
             goto fail;
         }
     }
+    if (p->scheme == AEROSERV_COUPLED_EXPLICIT) {
+        /* the explicit scheme carries the structure in its five stages: its fastest mode must
+         * lie well inside their stability limit on the imaginary axis (|z| < 2 kept) */
+        double om[3] = {0, 0, 0};
+        const int nd = aeroserv_structure_get_ndof(p->structure);
+        const double wa = aeroserv_structure_get_omega_alpha(p->structure);
+        if (aeroserv_structure_get_frequencies(p->structure, om, NULL) == AEROSERV_OK &&
+            om[nd - 1] * wa * p->dt > 2.0) {
+            st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dt",
+                                      "coupled: dt = %g: the structure's fastest mode (omega/omega_alpha = %g, omega "
+                                      "dt = %.3g) is beyond the explicit scheme's stability: a smaller dt, or the dual "
+                                      "scheme",
+                                      p->dt, om[nd - 1], om[nd - 1] * wa * p->dt);
+            goto fail;
+        }
+    }
     aeroserv_coupled *c = calloc(1, sizeof *c);
     if (!c) {
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "coupled: out of memory");
@@ -245,6 +261,27 @@ aeroserv_status aeroserv_coupled_get_flap(const aeroserv_coupled *c, double *bet
     return AEROSERV_OK;
 }
 
+aeroserv_status aeroserv_coupled_set_servo(aeroserv_coupled *c, const double now[2], const double next[2])
+{
+    if (!c || !now || !next) return AEROSERV_ERR_INVALID_ARG;
+    if (!aeroserv_structure_has_servo(c->st))
+        return aeroserv__fail(&c->err, AEROSERV_ERR_STATE, "coupled: set_servo: the structure has no servo (flap_servo)");
+    if (!(isfinite(now[0]) && isfinite(now[1]) && isfinite(next[0]) && isfinite(next[1])))
+        return aeroserv__fail(&c->err, AEROSERV_ERR_OUT_OF_RANGE, "coupled: servo reference not finite");
+    memcpy(c->sv0, now, sizeof c->sv0);
+    memcpy(c->sv1, next, sizeof c->sv1);
+    return AEROSERV_OK;
+}
+
+/* The servo reference at the fraction s of the step (linear), into r; NULL without a servo
+ * (the structure reads its beta argument only then: a 2-DOF model reads three values). */
+static const double *servo_at(const aeroserv_coupled *c, double s, double r[2])
+{
+    if (!aeroserv_structure_has_servo(c->st)) return NULL;
+    for (int i = 0; i < 2; i++) r[i] = c->sv0[i] + s * (c->sv1[i] - c->sv0[i]);
+    return r;
+}
+
 /* Explicit monolithic stage: structure from the previous stage's loads, grid moved. */
 static aeroserv_status explicit_stage(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
 {
@@ -253,8 +290,10 @@ static aeroserv_status explicit_stage(void *user, int stage, double t, const aer
     int m = 2 * c->n, k = stage - 1;
     aeroserv_structure_loads sl;
     loads_of(f, &sl);
-    double d[6];
-    aeroserv_structure_get_derivative(c->st, c->xsk, &sl, NULL, d);
+    double d[6], sv[2];
+    /* the stage's state is the previous stage's, at the fraction alpha_{k-1} of the step */
+    const double *ref = servo_at(c, k == 0 ? 0.0 : aeroserv__rk5_alpha[k - 1], sv);
+    aeroserv_structure_get_derivative(c->st, c->xsk, &sl, ref, d);
     for (int i = 0; i < m; i++) c->xsk[i] = c->xs0[i] + aeroserv__rk5_alpha[k] * c->dt * d[i];
     double beta2 = c->beta0 + aeroserv__rk5_alpha[k] * (c->beta1 - c->beta0);
     return place(c, c->xsk, beta2, x, y);
@@ -269,14 +308,15 @@ static aeroserv_status dual_motion(void *user, int stage, double t, const aerose
     return place(c, c->xsk, c->beta1, x, y);
 }
 
-/* BDF corrector of the linear structure: (c0 I - dt A) x = rhs. */
-static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure_loads *sl)
+/* BDF step of the linear structure with the loads sl and the servo at t_{n+1}:
+ * (c0 I - dt A) x = rhs, into out. */
+static aeroserv_status bdf_solve(aeroserv_coupled *c, const aeroserv_structure_loads *sl, double *out)
 {
     int m = 2 * c->n;
-    double A[36], g[6], e[6], col[6], rhs[6];
+    double A[36], g[6], e[6], col[6], rhs[6], sv[2];
     lapack_int piv[6];
     double zero[6] = {0, 0, 0, 0, 0, 0};
-    aeroserv_structure_get_derivative(c->st, zero, sl, NULL, g);
+    aeroserv_structure_get_derivative(c->st, zero, sl, servo_at(c, 1.0, sv), g); /* loads, servo at t_{n+1} */
     const int bdf2 = c->have_prev;
     const double c0 = bdf2 ? 1.5 : 1.0;
     for (int j = 0; j < m; j++) {
@@ -290,8 +330,18 @@ static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure
     lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, piv, rhs, 1);
     if (info != 0)
         return aeroserv__fail(&c->err, AEROSERV_ERR_LAPACK, "coupled: structural BDF solve failed (info %d)", (int)info);
+    memcpy(out, rhs, (size_t)m * sizeof(double));
+    return AEROSERV_OK;
+}
+
+/* BDF corrector: the step with the loads of t_{n+1}, the levels shifted. */
+static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure_loads *sl)
+{
+    double x[6];
+    aeroserv_status st = bdf_solve(c, sl, x);
+    if (st != AEROSERV_OK) return st;
     memcpy(c->xsm1, c->xs, sizeof c->xs);
-    memcpy(c->xs, rhs, (size_t)m * sizeof(double));
+    memcpy(c->xs, x, (size_t)(2 * c->n) * sizeof(double));
     c->have_prev = 1;
     return AEROSERV_OK;
 }
@@ -315,14 +365,21 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         memcpy(c->xs, c->xsk, (size_t)m * sizeof(double));
     } else {
-        /* predictor q + dt q' + dt^2/2 q'' with the loads of now */
         aeroserv_structure_loads sl;
         loads_of(c->flow, &sl);
-        double d[6];
-        aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
-        for (int i = 0; i < c->n; i++) {
-            c->xsk[i] = c->xs[i] + c->dt * c->xs[c->n + i] + 0.5 * c->dt * c->dt * d[c->n + i];
-            c->xsk[c->n + i] = c->xs[c->n + i] + c->dt * d[c->n + i];
+        if (aeroserv_structure_has_servo(c->st)) {
+            /* a servo may be stiff (omega_s dt >> 1), where the Taylor predictor below is
+             * unbounded: predict by the BDF step itself, the loads of now held */
+            st = bdf_solve(c, &sl, c->xsk);
+            if (st != AEROSERV_OK) return st;
+        } else {
+            /* predictor q + dt q' + dt^2/2 q'' with the loads of now */
+            double d[6];
+            aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
+            for (int i = 0; i < c->n; i++) {
+                c->xsk[i] = c->xs[i] + c->dt * c->xs[c->n + i] + 0.5 * c->dt * c->dt * d[c->n + i];
+                c->xsk[c->n + i] = c->xs[c->n + i] + c->dt * d[c->n + i];
+            }
         }
         aeroserv_flow_dual_opts o;
         aeroserv_flow_dual_opts_init(&o);
@@ -346,6 +403,7 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         if (st != AEROSERV_OK) return st;
     }
     c->beta0 = c->beta1;
+    memcpy(c->sv0, c->sv1, sizeof c->sv0);
     c->nstep++;
     c->rep.step = c->nstep;
     c->rep.time = aeroserv_flow_get_time(c->flow);
@@ -378,8 +436,8 @@ aeroserv_status aeroserv_coupled_get_acceleration(const aeroserv_coupled *c, dou
     if (!c || !acc) return AEROSERV_ERR_INVALID_ARG;
     aeroserv_structure_loads sl;
     loads_of(c->flow, &sl);
-    double d[6];
-    aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
+    double d[6], sv[2];
+    aeroserv_structure_get_derivative(c->st, c->xs, &sl, servo_at(c, 0.0, sv), d);
     *acc = -0.5 * d[c->n] - (x_station - c->px) * d[c->n + 1];
     return AEROSERV_OK;
 }

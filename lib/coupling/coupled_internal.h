@@ -23,6 +23,7 @@ struct aeroserv_coupled {
     double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
     int have_prev;                         /* dual: x^{n-1} available (BDF2) */
     double beta0, beta1;                   /* 2-DOF flap: start and end of the step */
+    double sv0[2], sv1[2];                 /* servo reference (beta_a, beta_a'): now, end of the step */
     long nstep;
     aeroserv_coupled_report rep;
     size_t nn;

@@ -108,6 +108,25 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_STRUCTURE, "u_reduced", "structure", "u_reduced"},
     {AEROSERV_CASE_BIND_STRUCTURE, "mach", "flow", "mach"},
 
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "n_dof", "control", "actuator"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "flap_servo", "control", "actuator"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "hold_section", "control", "actuator"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "a", "structure", "a"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "x_alpha", "structure", "x_alpha"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "r_alpha2", "structure", "r_alpha2"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "omega_h_ratio", "structure", "omega_h_ratio"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "mu", "structure", "mu"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "c_beta", "structure", "c_beta"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "x_beta", "structure", "x_beta"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "r_beta2", "structure", "r_beta2"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "omega_beta_ratio", "control", "servo_omega_ratio"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "zeta_h", "structure", "zeta_h"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "zeta_alpha", "structure", "zeta_alpha"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "zeta_beta", "control", "servo_zeta"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "eta", "structure", "eta"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "u_reduced", "structure", "u_reduced"},
+    {AEROSERV_CASE_BIND_STRUCTURE_SERVO, "mach", "flow", "mach"},
+
     SECTION_COMMON(AEROSERV_CASE_BIND_LINFLUTTER, "damping_h", "damping_alpha", "damping_beta", "omega_h_over_alpha",
                    "omega_beta_over_alpha"),
 
@@ -337,6 +356,13 @@ aeroserv_status aeroserv_case_get_structure_params(const aeroserv_case *c, aeros
     p->n_dof = (int)I(c, "structure", "n_dof");
     set_section(c, p, 0);
     p->mach = R(c, "flow", "mach");
+    if (is(c, "control", "actuator", "servo")) {
+        /* the flap a degree of freedom on the servo's spring and damper (docs/closed-loop.md §4.2) */
+        p->n_dof = 3;
+        p->flap_servo = 1;
+        p->omega_beta_ratio = R(c, "control", "servo_omega_ratio");
+        p->zeta_beta = R(c, "control", "servo_zeta");
+    }
     return AEROSERV_OK;
 }
 

@@ -51,6 +51,17 @@ double aeroserv_structure_get_mach(const aeroserv_structure *s) { return s ? s->
 
 double aeroserv_structure_get_eta(const aeroserv_structure *s) { return s ? s->p.eta : 0.0; }
 
+int aeroserv_structure_has_servo(const aeroserv_structure *s) { return s && s->n == 3 && s->p.flap_servo; }
+
+aeroserv_status aeroserv_structure_get_servo_torque(const aeroserv_structure *s, const double *x,
+                                                    const double *beta_a, double *ct)
+{
+    if (!s || !x || !beta_a || !ct || !aeroserv_structure_has_servo(s)) return AEROSERV_ERR_INVALID_ARG;
+    const double f = s->wa * s->wa * s->K[8] * (beta_a[0] - x[2]) + s->C[8] * (beta_a[1] - x[5]);
+    *ct = f / (2.0 * s->fscale);
+    return AEROSERV_OK;
+}
+
 /* A refusal of the parameter `fld`. */
 #define RANGE(fld, cond, fmt, ...)                                                                      \
     do {                                                                                                \
@@ -92,6 +103,10 @@ aeroserv_status aeroserv_structure_create(const aeroserv_structure_params *pp, a
               p.omega_beta_ratio);
         RANGE("x_beta", isfinite(p.x_beta), "x_beta = %g: must be finite", p.x_beta);
     }
+    RANGE(p.flap_servo ? "flap_servo" : "hold_section", p.n_dof == 3 || (!p.flap_servo && !p.hold_section),
+          "flap_servo = %d, hold_section = %d with n_dof = 2: a servo and a held section need the flap as a "
+          "degree of freedom (n_dof = 3)",
+          p.flap_servo, p.hold_section);
     s = calloc(1, sizeof *s);
     if (!s) {
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "structure: out of memory");
@@ -187,6 +202,14 @@ aeroserv_status aeroserv_structure_get_derivative(const aeroserv_structure *s, c
         double c12 = s->p.r_beta2 + s->p.x_beta * (s->p.c_beta - s->p.a);
         rhs[0] -= s->p.x_beta * beta[2];
         rhs[1] -= c12 * beta[2];
+    }
+    if (n == 3 && beta && s->p.flap_servo) rhs[2] += wa2 * s->K[8] * beta[0] + s->C[8] * beta[1];
+    if (n == 3 && s->p.hold_section) {
+        /* the section clamped: its rows are constraints, the flap row alone moves */
+        for (int i = 0; i < 2; i++) xdot[i] = xdot[n + i] = 0.0;
+        xdot[2] = x[5];
+        xdot[5] = rhs[2] / s->M[8];
+        return AEROSERV_OK;
     }
     for (int i = 0; i < n; i++) {
         double a = 0;

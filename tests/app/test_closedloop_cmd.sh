@@ -27,7 +27,7 @@ if command -v gnuplot >/dev/null; then
 fi
 ls "$work/a" | grep -q tmp && fail "temporary file left"
 s="$work/a/closedloop_samples.csv" w="$work/a/closedloop_steps.csv"
-head -1 "$s" | grep -q "^k,step,t,omega_t_over_2pi,phase,y,y_filtered,command_deg,beta_deg,h_over_b,alpha_deg,prediction_error,gain_norm,saturated,disturbed,a_1,a_2,a_3,a_4,b_1,b_2,b_3,b_4,y_filtered_open,h_over_b_open,alpha_deg_open$" \
+head -1 "$s" | grep -q "^k,step,t,omega_t_over_2pi,phase,y,y_filtered,command_deg,beta_deg,h_over_b,alpha_deg,prediction_error,gain_norm,saturated,disturbed,a_1,a_2,a_3,a_4,b_1,b_2,b_3,b_4,y_filtered_open,h_over_b_open,alpha_deg_open,beta_actuator_deg$" \
   || fail "samples header: $(head -1 "$s")"
 [ "$(wc -l < "$s")" -eq 81 ] || fail "sample rows: $(wc -l < "$s")"
 [ "$(wc -l < "$w")" -eq 322 ] || fail "step rows: $(wc -l < "$w"), want 320 + step 0 + header"

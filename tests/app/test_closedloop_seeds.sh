@@ -51,7 +51,7 @@ b=$(awk -F, '$1==6 {printf "%.4f %.4f %.4f", $3, $4, $5}' "$runs")
 # the open loop is the single run's open loop (no seed in it: the flap is held)
 "$exe" closedloop "$case" $small $short --no-png --quiet --output "$work/cmp"
 paste -d, "$work/e/open_loop/closedloop_steps.csv" "$work/cmp/closedloop_steps.csv" \
-  | awk -F, 'NR>1 && $5 != $24 {bad=1} END {exit bad}' || fail "the ensemble's open loop differs from the single run's"
+  | awk -F, 'NR>1 && $5 != $25 {bad=1} END {exit bad}' || fail "the ensemble's open loop differs from the single run's"
 # the summary: verdicts add up to 3, the mean of the last period is the runs table's,
 # the envelope's mean of a period is the mean of its seeds' columns
 grep -q "an ensemble of 3 seeds (5 to 7)" "$work/e/summary.txt" || fail "summary title"

@@ -26,15 +26,30 @@
 
 /* The Fig. 12 section (2 DOF, flap driven) at M 0.85, U 3, on a coarse mesh; dual time
  * with steps_per_sample steps per default sampling time 0.4 pi / omega_alpha. */
-static void rig_make(rig *r, int steady, int n_dof, int steps_per_sample)
+static void rig_make_full(rig *r, int steady, int n_dof, int steps_per_sample, double servo_ratio, double r_beta2)
 {
     rig_spec p;
     rig_spec_fig12(&p, steps_per_sample);
     p.steady_orders = steady ? 6 : 0;
     p.sp.n_dof = n_dof;
+    if (servo_ratio > 0) { /* the flap on a servo of omega_s = servo_ratio omega_alpha, zeta_s 0.7 */
+        p.sp.n_dof = 3;
+        p.sp.flap_servo = 1;
+        p.sp.omega_beta_ratio = servo_ratio;
+        p.sp.zeta_beta = 0.7;
+        if (r_beta2 > 0) {
+            p.sp.r_beta2 = r_beta2;
+            p.sp.x_beta = 0;
+        }
+    }
     p.dual_max_inner = 40;
     p.dual_orders = 2.5;
     rig_make_spec(r, &p);
+}
+
+static void rig_make(rig *r, int steady, int n_dof, int steps_per_sample)
+{
+    rig_make_full(r, steady, n_dof, steps_per_sample, 0, 0);
 }
 
 
@@ -146,8 +161,8 @@ static void test_bad_input(void **state)
     rig_make(&r3, 0, 3, 4);
     base_params(&p, &r3, err, sizeof err);
     assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_ERR_STATE);
-    assert_string_equal(err, "adaptive: the structure has 3 degrees of freedom: the actuator drives the flap of a "
-                             "2-DOF structure");
+    assert_string_equal(err, "adaptive: the structure has 3 degrees of freedom and no servo: the actuator drives "
+                             "the flap of a 2-DOF structure, or the servo of a 3-DOF one (flap_servo)");
     rig_free(&r3);
 
     /* rounding within 1 %: a warning through the log callback */
@@ -405,7 +420,7 @@ static void records_of(const aeroserv_adaptive *a, aeroserv_adaptive_sample *s, 
 
 /* The coupled system's observable state: structure, flap, report, loads and the flow. */
 typedef struct sys_state {
-    double q[2], qd[2], beta;
+    double q[3], qd[3], beta;
     aeroserv_coupled_report rep;
     aeroserv_flow_loads loads;
     double *w;
@@ -434,9 +449,8 @@ static void sys_state_equal(const sys_state *a, const sys_state *b, size_t nn)
     assert_memory_equal(a->w, b->w, 4 * nn * sizeof *a->w);
 }
 
-static void test_checkpoint_restart(void **state)
+static void restart_check(int servo)
 {
-    (void)state;
     tmpdir dir;
     dir_make(&dir);
     char mid[128], end_a[128], end_b[128];
@@ -448,7 +462,7 @@ static void test_checkpoint_restart(void **state)
 
     /* the uninterrupted run, with a checkpoint written (and the run continued) mid-way */
     rig ra;
-    rig_make(&ra, 1, 2, RS_SPS);
+    rig_make_full(&ra, 1, 2, RS_SPS, servo ? 5.0 : 0.0, 0);
     aeroserv_adaptive_params p;
     restart_params(&p, &ra, err, sizeof err);
     aeroserv_adaptive *a = NULL;
@@ -475,7 +489,7 @@ static void test_checkpoint_restart(void **state)
 
     /* the restart: a fresh system without the steady solve, the same parameters */
     rig rb;
-    rig_make(&rb, 0, 2, RS_SPS);
+    rig_make_full(&rb, 0, 2, RS_SPS, servo ? 5.0 : 0.0, 0);
     restart_params(&p, &rb, err, sizeof err);
     aeroserv_adaptive *b = NULL;
     assert_int_equal(aeroserv_adaptive_create(&p, &b), AEROSERV_OK);
@@ -523,6 +537,80 @@ static void test_checkpoint_restart(void **state)
     remove(end_a);
     remove(end_b);
     rmdir(dir.path);
+}
+
+static void test_checkpoint_restart(void **state)
+{
+    (void)state;
+    restart_check(0);
+}
+
+/* The servo actuator's state (the actuator output driving the servo, the flap a degree of
+ * freedom) restarts bit for bit too. */
+static void test_checkpoint_restart_servo(void **state)
+{
+    (void)state;
+    restart_check(1);
+}
+
+/* Learning only, 12 samples of 4 steps from the freestream: the records of a loop. */
+static void learning_run(double servo_ratio, double r_beta2, aeroserv_adaptive_step_record *w, long nw)
+{
+    rig r;
+    rig_make_full(&r, 0, 2, 4, servo_ratio, r_beta2);
+    aeroserv_adaptive_params p;
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    base_params(&p, &r, err, sizeof err);
+    p.max_samples = nw / 4 + 1;
+    aeroserv_adaptive *a = NULL;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_OK);
+    for (long i = 0; i < nw; i++) {
+        aeroserv_status st = aeroserv_adaptive_step(a);
+        if (st != AEROSERV_OK) print_message("omega_s/omega_alpha %g: %s\n", servo_ratio, aeroserv_adaptive_last_error(a));
+        assert_int_equal(st, AEROSERV_OK);
+    }
+    for (long i = 0; i < nw; i++) assert_int_equal(aeroserv_adaptive_get_step_record(a, i, &w[i]), AEROSERV_OK);
+    aeroserv_adaptive_destroy(a);
+    rig_free(&r);
+}
+
+/* The stiff-servo limit: as omega_s grows the flap follows the actuator's output, and the
+ * servo loop's motion converges to the kinematic loop's up to the flap's inertia (the
+ * kinematic model neglects it): the remaining difference is proportional to it. */
+static void test_servo_stiff_limit(void **state)
+{
+    (void)state;
+    enum { NW = 48 };
+    static aeroserv_adaptive_step_record wk[NW], ws[NW];
+    learning_run(0, 0, wk, NW);
+    double amax = 0, bmax = 0;
+    for (long i = 0; i < NW; i++) {
+        amax = fmax(amax, fabs(wk[i].alpha));
+        bmax = fmax(bmax, fabs(wk[i].beta));
+        assert_true(wk[i].beta_actuator == wk[i].beta && wk[i].actuator_rate == wk[i].beta_rate);
+    }
+    assert_true(amax > 1e-4 && bmax > 1e-3); /* the learning excitation moves the section */
+    /* omega_s/omega_alpha 10, 100, 1000 with r_beta2 = 1e-3 (x_beta = 0); 1000 with 2e-3 */
+    const double ratios[4] = {10, 100, 1000, 1000}, inertia[4] = {1e-3, 1e-3, 1e-3, 2e-3};
+    double da[4], db[4];
+    for (int k = 0; k < 4; k++) {
+        learning_run(ratios[k], inertia[k], ws, NW);
+        da[k] = db[k] = 0;
+        for (long i = 0; i < NW; i++) {
+            da[k] = fmax(da[k], fabs(ws[i].alpha - wk[i].alpha));
+            db[k] = fmax(db[k], fabs(ws[i].beta - ws[i].beta_actuator));
+        }
+        print_message("omega_s/omega_alpha %g, r_beta2 %g: max |alpha - alpha_kinematic| %.3g of %.3g, max |beta - "
+                      "beta_a| %.3g of %.3g\n",
+                      ratios[k], inertia[k], da[k], amax, db[k], bmax);
+    }
+    /* the flap follows its actuator: |beta - beta_a| falls about tenfold a decade */
+    assert_true(db[1] < 0.2 * db[0] && db[2] < 0.2 * db[1] && db[2] < 1e-2 * bmax);
+    /* the motion approaches the kinematic one ... */
+    assert_true(da[1] < 0.5 * da[0] && da[2] <= da[1]);
+    /* ... up to the flap's inertia: twice the inertia, twice the difference */
+    const double ratio = da[3] / da[2];
+    assert_true(ratio > 1.7 && ratio < 2.3);
 }
 
 /* Read `path` into a fresh loop of parameters p on rig r and expect `want` with `text` in the
@@ -611,10 +699,10 @@ static void test_checkpoint_refused(void **state)
     expect_refusal(&t, &p, plain, AEROSERV_ERR_PARSE, "no adaptive-loop state in this checkpoint");
     /* a newer state version (the file resealed with a valid checksum) */
     size_t at = find_tag(b, n, "AEROSERV-ADAPT");
-    b[at + 16] = 4;
+    b[at + 16] = 5;
     reseal(b, n);
     spit(bad, b, n);
-    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "adaptive-loop state version 4 is newer than this library's (3)");
+    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "adaptive-loop state version 5 is newer than this library's (4)");
     /* version 1: the filter ran at the flow step then; such a run cannot be continued */
     b[at + 16] = 1;
     reseal(b, n);
@@ -625,7 +713,12 @@ static void test_checkpoint_refused(void **state)
     reseal(b, n);
     spit(bad, b, n);
     expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 2: its records carry no hinge moment and flap rate");
+    /* version 3: no actuator output and torque in its records */
     b[at + 16] = 3;
+    reseal(b, n);
+    spit(bad, b, n);
+    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 3: its records carry no actuator output and torque");
+    b[at + 16] = 4;
     /* a malformed state: a record count that does not fit the steps */
     b[at + 40] = 7;
     reseal(b, n);
@@ -692,6 +785,8 @@ int main(void)
         cmocka_unit_test(test_schedule_reproducible_bounded),
         cmocka_unit_test(test_open_loop),
         cmocka_unit_test(test_checkpoint_restart),
+        cmocka_unit_test(test_checkpoint_restart_servo),
+        cmocka_unit_test(test_servo_stiff_limit),
         cmocka_unit_test(test_checkpoint_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

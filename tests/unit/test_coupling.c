@@ -18,19 +18,24 @@
 #define PI 3.14159265358979323846
 
 
+static void spec_of(rig_spec *p, double mach, double u, int scheme, double dt_per_period)
+{
+    rig_spec_init(p);
+    p->first_height = 0.008;
+    p->mach = mach;
+    p->steady_orders = 9;
+    p->steady_must_converge = 1;
+    p->sp.u_reduced = u;
+    p->scheme = scheme;
+    p->steps_per_period = dt_per_period;
+    p->dual_max_inner = 400;
+    p->dual_orders = 4;
+}
+
 static void rig_make(rig *r, double mach, double u, int scheme, double dt_per_period)
 {
     rig_spec p;
-    rig_spec_init(&p);
-    p.first_height = 0.008;
-    p.mach = mach;
-    p.steady_orders = 9;
-    p.steady_must_converge = 1;
-    p.sp.u_reduced = u;
-    p.scheme = scheme;
-    p.steps_per_period = dt_per_period;
-    p.dual_max_inner = 400;
-    p.dual_orders = 4;
+    spec_of(&p, mach, u, scheme, dt_per_period);
     rig_make_spec(r, &p);
 }
 
@@ -51,6 +56,29 @@ static void test_rest_stays_at_rest(void **state)
     }
 }
 
+/* Step r a quarter of a pitch period from now (servo: with the reference beta_a(t) =
+ * 0.01 (1 - cos(omega_a t)) / 2 from now on); the displacements at the end into q, the
+ * steps done returned. */
+static long quarter_period(rig *r, int servo, double q[3])
+{
+    aeroserv_coupled_report rep;
+    aeroserv_coupled_get_report(r->c, &rep);
+    const double t0 = rep.time, tend = 0.25 * 2 * PI / r->wa;
+    do {
+        if (servo) {
+            const double t = rep.time - t0, t1 = t + r->dt;
+            const double now[2] = {0.005 * (1 - cos(r->wa * t)), 0.005 * r->wa * sin(r->wa * t)};
+            const double next[2] = {0.005 * (1 - cos(r->wa * t1)), 0.005 * r->wa * sin(r->wa * t1)};
+            assert_int_equal(aeroserv_coupled_set_servo(r->c, now, next), AEROSERV_OK);
+        }
+        assert_int_equal(aeroserv_coupled_step(r->c), AEROSERV_OK);
+        aeroserv_coupled_get_report(r->c, &rep);
+    } while (rep.time - t0 < tend - 1e-9);
+    q[2] = 0;
+    aeroserv_coupled_get_state(r->c, q, NULL);
+    return rep.step;
+}
+
 /* plunge-velocity impulse -0.02 c omega_a (the paper's), a quarter of a pitch period */
 static void impulse_response(int scheme, double steps_per_period, double *h, double *al, long *steps)
 {
@@ -58,17 +86,10 @@ static void impulse_response(int scheme, double steps_per_period, double *h, dou
     rig_make(&r, 0.5, 3.0, scheme, steps_per_period);
     double dq[2] = {-0.02 * r.wa / 0.5, 0};
     assert_int_equal(aeroserv_coupled_add_velocity(r.c, dq), AEROSERV_OK);
-    aeroserv_coupled_report rep;
-    double tend = 0.25 * 2 * PI / r.wa;
-    do {
-        assert_int_equal(aeroserv_coupled_step(r.c), AEROSERV_OK);
-        aeroserv_coupled_get_report(r.c, &rep);
-    } while (rep.time < tend - 1e-9);
-    double q[2];
-    aeroserv_coupled_get_state(r.c, q, NULL);
+    double q[3];
+    *steps = quarter_period(&r, 0, q);
     *h = q[0];
     *al = q[1];
-    *steps = rep.step;
     rig_free(&r);
 }
 
@@ -85,6 +106,40 @@ static void test_explicit_and_dual_agree(void **state)
     assert_true(he < 0);
     assert_true(fabs(hd - he) < 0.01 * fabs(he));
     assert_true(fabs(ad - ae) < 0.02 * fabs(ae) + 1e-4);
+}
+
+/* The flap on a servo of 3 omega_a, the smooth reference of quarter_period(): the flap and
+ * the pitch after a quarter pitch period. */
+static void servo_response(int scheme, double steps_per_period, double *beta, double *al)
+{
+    rig_spec p;
+    spec_of(&p, 0.5, 3.0, scheme, steps_per_period);
+    p.sp.n_dof = 3;
+    p.sp.flap_servo = 1;
+    p.sp.omega_beta_ratio = 3.0;
+    p.sp.zeta_beta = 0.5;
+    rig r;
+    rig_make_spec(&r, &p);
+    double q[3];
+    quarter_period(&r, 1, q);
+    *beta = q[2];
+    *al = q[1];
+    rig_free(&r);
+}
+
+/* Both coupled schemes carry the servo's flap equation: they agree on the flap's and the
+ * section's response to the servo reference. */
+static void test_servo_explicit_and_dual_agree(void **state)
+{
+    (void)state;
+    double be, ae, bd, ad;
+    servo_response(AEROSERV_COUPLED_EXPLICIT, 4 * 1000, &be, &ae);
+    servo_response(AEROSERV_COUPLED_DUAL, 4 * 40, &bd, &ad);
+    print_message("servo, a quarter period: explicit beta %.6f deg alpha %.6f deg; dual beta %.6f deg alpha %.6f deg\n",
+                  be * 180 / PI, ae * 180 / PI, bd * 180 / PI, ad * 180 / PI);
+    assert_true(be > 0.002 && fabs(ae) > 1e-5); /* the flap moved and moved the section */
+    assert_true(fabs(bd - be) < 0.01 * fabs(be));
+    assert_true(fabs(ad - ae) < 0.03 * fabs(ae));
 }
 
 static void test_bad_input(void **state)
@@ -135,8 +190,45 @@ static void test_bad_input(void **state)
         cp.structure = r.s;
     }
     assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_OK); /* agreeing: accepted */
+    {
+        /* a servo reference needs a servo */
+        const double now[2] = {0, 0}, next[2] = {0.01, 0};
+        assert_int_equal(aeroserv_coupled_set_servo(c, now, next), AEROSERV_ERR_STATE);
+        assert_string_equal(aeroserv_coupled_last_error(c), "coupled: set_servo: the structure has no servo (flap_servo)");
+    }
     aeroserv_coupled_destroy(c);
     c = NULL;
+    {
+        /* a stiff servo is beyond the explicit scheme's stages: refused, naming dt */
+        aeroserv_structure_params sp;
+        aeroserv_structure_params_init(&sp);
+        sp.n_dof = 3;
+        sp.flap_servo = 1;
+        sp.omega_beta_ratio = 1000;
+        sp.mach = 0.5;
+        sp.u_reduced = 3.0;
+        aeroserv_structure *sv = NULL;
+        assert_int_equal(aeroserv_structure_create(&sp, &sv), AEROSERV_OK);
+        cp.structure = sv;
+        cp.scheme = AEROSERV_COUPLED_EXPLICIT;
+        const char *field = NULL;
+        cp.error_field = &field;
+        assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_ERR_OUT_OF_RANGE);
+        assert_non_null(strstr(err, "beyond the explicit scheme's stability"));
+        assert_string_equal(field, "dt");
+        cp.error_field = NULL;
+        /* the dual scheme takes it; the reference must be finite */
+        cp.scheme = AEROSERV_COUPLED_DUAL;
+        assert_int_equal(aeroserv_coupled_create(&cp, &c), AEROSERV_OK);
+        const double now[2] = {0, 0}, bad[2] = {NAN, 0};
+        assert_int_equal(aeroserv_coupled_set_servo(c, now, bad), AEROSERV_ERR_OUT_OF_RANGE);
+        assert_int_equal(aeroserv_coupled_set_servo(c, now, now), AEROSERV_OK);
+        aeroserv_coupled_destroy(c);
+        c = NULL;
+        aeroserv_structure_destroy(sv);
+        cp.structure = r.s;
+        cp.scheme = AEROSERV_COUPLED_DUAL;
+    }
     /* a dual step stopped at its cap says so */
     cp.scheme = AEROSERV_COUPLED_DUAL;
     cp.dual_max_inner = 1;
@@ -197,6 +289,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rest_stays_at_rest),
         cmocka_unit_test(test_explicit_and_dual_agree),
+        cmocka_unit_test(test_servo_explicit_and_dual_agree),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_spring_cap_counted),
     };

@@ -198,6 +198,168 @@ static void test_bad_input(void **state)
     aeroserv_structure_destroy(NULL);
 }
 
+/* ---- the servo (docs/closed-loop.md §4.2) ----------------------------------------------- */
+
+static aeroserv_structure *make_servo(double ws, double zs, int held, double xb, double rb2)
+{
+    aeroserv_structure_params p;
+    aeroserv_structure_params_init(&p);
+    p.n_dof = 3;
+    p.flap_servo = 1;
+    p.hold_section = held;
+    p.omega_beta_ratio = ws;
+    p.zeta_beta = zs;
+    p.x_beta = xb;
+    p.r_beta2 = rb2;
+    aeroserv_structure *s = NULL;
+    assert_int_equal(aeroserv_structure_create(&p, &s), AEROSERV_OK);
+    return s;
+}
+
+/* Classical fourth-order Runge-Kutta (the test's own integrator, not the library's) of the
+ * structure with the servo reference ref(t) = (beta_a, beta_a'), n_aug extra components
+ * integrated alongside: w' = beta' C_T(t) (the servo's work on the flap). */
+typedef void (*ref_fn)(double t, double r[2]);
+
+static void servo_deriv(const aeroserv_structure *s, ref_fn ref, double t, const double *y, double *dy)
+{
+    double r[2];
+    ref(t, r);
+    assert_int_equal(aeroserv_structure_get_derivative(s, y, NULL, r, dy), AEROSERV_OK);
+    double ct = 0;
+    assert_int_equal(aeroserv_structure_get_servo_torque(s, y, r, &ct), AEROSERV_OK);
+    dy[6] = y[5] * ct; /* power per 2 fscale: the work in units of C_T rad */
+}
+
+static void rk4(const aeroserv_structure *s, ref_fn ref, double t, double dt, double *y)
+{
+    double k1[7], k2[7], k3[7], k4[7], tmp[7];
+    servo_deriv(s, ref, t, y, k1);
+    for (int i = 0; i < 7; i++) tmp[i] = y[i] + 0.5 * dt * k1[i];
+    servo_deriv(s, ref, t + 0.5 * dt, tmp, k2);
+    for (int i = 0; i < 7; i++) tmp[i] = y[i] + 0.5 * dt * k2[i];
+    servo_deriv(s, ref, t + 0.5 * dt, tmp, k3);
+    for (int i = 0; i < 7; i++) tmp[i] = y[i] + dt * k3[i];
+    servo_deriv(s, ref, t + dt, tmp, k4);
+    for (int i = 0; i < 7; i++) y[i] += dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+static void step_ref(double t, double r[2])
+{
+    (void)t;
+    r[0] = 0.01; /* a command step of 0.01 rad at t = 0, held */
+    r[1] = 0.0;
+}
+
+/* The section held, no air: the flap's response to a step of its servo reference is the
+ * analytical one of a damped oscillator of frequency omega_s and damping ratio zeta_s. */
+static void test_servo_step_response(void **state)
+{
+    (void)state;
+    const double ws = 5.0, zs = 0.3;
+    aeroserv_structure *s = make_servo(ws, zs, 1, 0.008, 0.0036);
+    assert_true(aeroserv_structure_has_servo(s));
+    const double w = ws * aeroserv_structure_get_omega_alpha(s), wd = w * sqrt(1 - zs * zs);
+    const double T = 2 * PI / w, dt = T / 4000;
+    double y[7] = {0, 0, 0, 0, 0, 0, 0}, t = 0, err = 0;
+    for (int n = 0; n < 12000; n++) { /* three periods */
+        rk4(s, step_ref, t, dt, y);
+        t += dt;
+        const double exact = 0.01 * (1 - exp(-zs * w * t) * (cos(wd * t) + zs / sqrt(1 - zs * zs) * sin(wd * t)));
+        err = fmax(err, fabs(y[2] - exact));
+        /* h and alpha held exactly */
+        assert_true(y[0] == 0 && y[1] == 0 && y[3] == 0 && y[4] == 0);
+    }
+    print_message("servo step response, section held: max error %.3g of the 0.01 rad step\n", err);
+    assert_true(err < 1e-12);
+    aeroserv_structure_destroy(s);
+}
+
+static void sine_ref(double t, double r[2])
+{
+    const double nu = 0.9; /* rad per flow time */
+    r[0] = 0.02 * sin(nu * t);
+    r[1] = 0.02 * nu * cos(nu * t);
+}
+
+/* The section free, no air, no structural damping: the servo is the only forcing, so the
+ * section's energy (kinetic, and the plunge and pitch springs') changes by the work the servo's
+ * torque does on the flap. Also: the servo's torque balances the spring and damper exactly. */
+static void test_servo_energy_balance(void **state)
+{
+    (void)state;
+    aeroserv_structure *s = make_servo(3.0, 0.2, 0, 0.008, 0.0036);
+    aeroserv_structure_params p;
+    aeroserv_structure_params_init(&p);
+    const double wa = aeroserv_structure_get_omega_alpha(s);
+    /* 2 fscale, the torque's unit: 8 M^2 / (pi mu) at the defaults */
+    const double f2 = 8.0 * p.mach * p.mach / (PI * p.mu);
+    const double M[9] = {1, p.x_alpha, 0.008, p.x_alpha, p.r_alpha2, 0.0036 + 0.008 * (p.c_beta - p.a),
+                         0.008, 0.0036 + 0.008 * (p.c_beta - p.a), 0.0036};
+    const double kh = p.omega_h_ratio * p.omega_h_ratio, ka = p.r_alpha2;
+    double y[7] = {0.01, 0.02, 0, 0, 0, 0, 0}, t = 0;
+    double e0 = 0, emax = 0, worst = 0;
+    const double dt = 0.01;
+    for (int n = 0; n <= 20000; n++) {
+        double ke = 0;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) ke += 0.5 * y[3 + i] * M[i * 3 + j] * y[3 + j];
+        const double e = ke + 0.5 * wa * wa * (kh * y[0] * y[0] + ka * y[1] * y[1]);
+        if (n == 0) e0 = e;
+        emax = fmax(emax, fabs(e - e0));
+        worst = fmax(worst, fabs((e - e0) - f2 * y[6])); /* the servo's work, C_T in units of 2 fscale */
+        if (n == 20000) break;
+        rk4(s, sine_ref, t, dt, y);
+        t += dt;
+    }
+    print_message("servo energy balance: |E - E0| up to %.3g, |E - E0 - W_servo| up to %.3g\n", emax, worst);
+    assert_true(emax > 1e-6);          /* the servo does work: the test can fail */
+    assert_true(worst < 1e-9 * emax);
+    /* the torque is the servo's spring and damper force: C_T 2 fscale = w_a^2 K (b_a - b) + C (b_a' - b') */
+    const double x[6] = {0, 0, 0.01, 0, 0, 0.2}, r[2] = {0.03, -0.1};
+    double ct = 0;
+    assert_int_equal(aeroserv_structure_get_servo_torque(s, x, r, &ct), AEROSERV_OK);
+    const double K = 9.0 * 0.0036, C = 2 * 0.2 * 3.0 * 0.0036 * wa;
+    assert_true(fabs(ct * f2 - (wa * wa * K * 0.02 + C * (-0.3))) < 1e-15);
+    aeroserv_structure_destroy(s);
+}
+
+static void test_servo_refused(void **state)
+{
+    (void)state;
+    aeroserv_structure_params p;
+    aeroserv_structure_params_init(&p);
+    p.n_dof = 2;
+    p.flap_servo = 1;
+    const char *field = NULL;
+    char err[256] = "";
+    p.error_field = &field;
+    p.error_text = err;
+    p.error_text_size = sizeof err;
+    aeroserv_structure *s = NULL;
+    assert_int_equal(aeroserv_structure_create(&p, &s), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_null(s);
+    assert_string_equal(field, "flap_servo");
+    assert_non_null(strstr(err, "need the flap as a degree of freedom (n_dof = 3)"));
+    p.flap_servo = 0;
+    p.hold_section = 1;
+    assert_int_equal(aeroserv_structure_create(&p, &s), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_string_equal(field, "hold_section");
+    /* no servo: no torque */
+    aeroserv_structure *f = make(3, -0.2, 0.2, 0.29, 0.3434, 100);
+    const double x[6] = {0}, r[2] = {0};
+    double ct = 1;
+    assert_false(aeroserv_structure_has_servo(f));
+    assert_int_equal(aeroserv_structure_get_servo_torque(f, x, r, &ct), AEROSERV_ERR_INVALID_ARG);
+    /* without a servo the reference is not read: the 3-DOF flap spring acts toward zero */
+    double d1[6], d2[6];
+    const double xs[6] = {0, 0, 0.01, 0, 0, 0};
+    assert_int_equal(aeroserv_structure_get_derivative(f, xs, NULL, r, d1), AEROSERV_OK);
+    assert_int_equal(aeroserv_structure_get_derivative(f, xs, NULL, NULL, d2), AEROSERV_OK);
+    assert_memory_equal(d1, d2, sizeof d1);
+    aeroserv_structure_destroy(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -205,6 +367,9 @@ int main(void)
         cmocka_unit_test(test_free_vibration_order),
         cmocka_unit_test(test_generalised_force),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_servo_step_response),
+        cmocka_unit_test(test_servo_energy_balance),
+        cmocka_unit_test(test_servo_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
