@@ -63,6 +63,6 @@ for d in "$out"/*/; do
     /^  sampling / { n = $6 }
     /^  closed loop  / { b = $3; a = $4; l = $5; h = $6 == "not" ? "-" : $6 }
     /^  verdict / { v = $0; sub(/^  verdict +/, "", v) }
-    /^  dual time / { it = $3 }
+    /^  dual time / { for (i = 3; i <= NF; i++) if ($(i + 1) == "inner") { it = $i; break } }
     END { printf "%-28s %9s %8s %8s %8s %9s %s%s\n", name, n, b, a, l, h, v, it != "" ? sprintf(" (%s inner it./step)", it) : "" }' "$s"
 done
