@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "aeroserv/adaptive.h"
+#include "aeroserv/closedloop.h"
 #include "app.h"
 #include "flutter_mpi.h"
 #include "outputs.h"
@@ -61,31 +62,6 @@ typedef struct cl_result {
     aeroserv_adaptive_envelope env; /* the pitch envelope and verdict of the record */
     aeroserv_adaptive_loads loads;  /* what the actuator delivers */
 } cl_result;
-
-/* The application blob of a closedloop checkpoint (after the loop's own state): a tag
- * and the inner-iteration total of the summary, little-endian. */
-#define CL_BLOB_SIZE 24
-static const char CL_MAGIC[8] = {'A', 'S', 'C', 'L', 'R', 'U', 'N', '2'};
-
-static void blob_put(unsigned char *b, long inner_total, long unconverged)
-{
-    memcpy(b, CL_MAGIC, sizeof CL_MAGIC);
-    uint64_t v = (uint64_t)inner_total, u = (uint64_t)unconverged;
-    for (int k = 0; k < 8; k++) b[8 + k] = (unsigned char)(v >> (8 * k));
-    for (int k = 0; k < 8; k++) b[16 + k] = (unsigned char)(u >> (8 * k));
-}
-
-static int blob_get(const unsigned char *b, size_t n, long *inner_total, long *unconverged)
-{
-    if (n != CL_BLOB_SIZE || memcmp(b, CL_MAGIC, sizeof CL_MAGIC) != 0) return -1;
-    uint64_t v = 0, u = 0;
-    for (int k = 7; k >= 0; k--) v = (v << 8) | b[8 + k];
-    for (int k = 7; k >= 0; k--) u = (u << 8) | b[16 + k];
-    if (v > (uint64_t)LONG_MAX || u > (uint64_t)LONG_MAX) return -1;
-    *inner_total = (long)v;
-    *unconverged = (long)u;
-    return 0;
-}
 
 typedef struct log_ctx {
     progress *prog;
@@ -166,9 +142,35 @@ out:
     return rc;
 }
 
-/* One run of the loop from the steady state, or continued from a checkpoint; 0 completed,
- * 1 a step failed (r->msg, the records up to it kept), -1 set-up error (reported), -2 an
- * optional restart refused (reported as a warning; nothing run). */
+/* Progress of a run on the terminal (the library's per-step callback). */
+typedef struct run_progress {
+    progress *prog;
+    const cl_cfg *g;
+    const char *label;
+    long step0, total;
+    double t0;
+} run_progress;
+
+static int show_progress(void *user, const aeroserv_closedloop *run, long step)
+{
+    run_progress *rp = user;
+    if (!rp->prog->enabled) return 0;
+    const aeroserv_adaptive *ad = aeroserv_closedloop_get_adaptive(run);
+    aeroserv_adaptive_step_record w;
+    aeroserv_adaptive_get_step_record(ad, step - 1, &w);
+    const long k = aeroserv_adaptive_get_sample_count(ad);
+    double el = progress_now() - rp->t0, rate = el > 0 ? (double)(step - rp->step0) / el : 0;
+    char eta[32];
+    progress_format_time(rate > 0 ? (double)(rp->total - step) / rate : -1, eta, sizeof eta);
+    progress_show(rp->prog, step == rp->total, "%s: sample %ld/%ld  omega t/2pi %.2f  alpha %+.3f deg  beta %+.3f deg  ETA %s",
+                  rp->label, k, rp->g->samples, w.t / rp->g->period, w.alpha / DEG, w.beta / DEG, eta);
+    return 0;
+}
+
+/* One run of the loop from the steady state, or continued from a checkpoint (the library's
+ * aeroserv_closedloop); 0 completed, 1 a step failed (r->msg, the records up to it kept),
+ * -1 set-up error (reported), -2 an optional restart refused (reported as a warning;
+ * nothing run). */
 static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_ckpt *ck, cl_result *r,
                     progress *prog, const char *label)
 {
@@ -180,8 +182,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     aeroserv_flow *flow = NULL;
     aeroserv_structure *st = NULL;
     aeroserv_deformer *def = NULL;
-    aeroserv_coupled *cpl = NULL;
-    aeroserv_adaptive *ad = NULL;
+    aeroserv_closedloop *run = NULL;
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     log_ctx lc = {prog};
     aeroserv_status s;
@@ -194,52 +195,39 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     }
     if (!(st = create_structure(c, g))) goto out;
     if (!(def = create_deformer(c, g))) goto out;
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
+    aeroserv_closedloop_params cp;
+    aeroserv_closedloop_params_init(&cp);
     cp.flow = flow;
     cp.structure = st;
     cp.deformer = def;
+    cp.adaptive = &g->ap; /* T_e and the cutoff: the binding's, in flow time */
+    cp.open_loop = open_loop;
     cp.scheme = g->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
-    cp.dt = g->dt;
-    cp.pivot_x = g->x_ea;
-    cp.hinge_x = g->x_hinge;
+    cp.steps_per_sample = g->nps;
     cp.dual_max_inner = g->max_inner;
     cp.dual_orders = g->orders;
     cp.dual_scheme = g->dual_scheme;
     cp.dual_cfl = g->dual_cfl;
+    cp.checkpoint_path = ck->write;
+    cp.checkpoint_every = ck->write ? g->checkpoint_every : 0;
+    cp.log = log_cb;
+    cp.log_user = &lc;
     cp.error_text = err;
     cp.error_text_size = sizeof err;
-    if ((s = aeroserv_coupled_create(&cp, &cpl)) != AEROSERV_OK) {
-        app_error("%s", err[0] ? err : aeroserv_strerror(s));
-        goto out;
-    }
-    aeroserv_adaptive_params ap = g->ap;
-    ap.coupled = cpl;
-    ap.structure = st;
-    ap.dt = g->dt; /* T_e and the cutoff: the binding's, in flow time */
-    ap.open_loop = open_loop;
-    ap.log = log_cb;
-    ap.log_user = &lc;
-    ap.error_text = err;
-    ap.error_text_size = sizeof err;
     const char *field = NULL;
-    ap.error_field = &field;
-    if ((s = aeroserv_adaptive_create(&ap, &ad)) != AEROSERV_OK) {
+    cp.error_field = &field;
+    if ((s = aeroserv_closedloop_create(&cp, &run)) != AEROSERV_OK) {
         app_refusal(c, AEROSERV_CASE_BIND_ADAPTIVE, field, err[0] ? err : aeroserv_strerror(s));
         goto out;
     }
-    long step0 = 0;
-    unsigned char blob[CL_BLOB_SIZE];
+    aeroserv_adaptive *ad = aeroserv_closedloop_get_adaptive(run);
+    aeroserv_closedloop_result res = {.struct_size = sizeof res};
     if (restart) {
-        size_t got = 0;
-        s = aeroserv_adaptive_checkpoint_read(ad, ck->restart, blob, sizeof blob, &got);
-        if (s == AEROSERV_OK && blob_get(blob, got, &r->inner_total, &r->unconverged) != 0) {
-            app_error("%s: restart: %s: an adaptive-loop checkpoint, but not of aeroserv closedloop", label,
-                      ck->restart);
-            goto out;
-        }
+        s = aeroserv_closedloop_checkpoint_read(run, ck->restart);
         if (s != AEROSERV_OK) {
-            const char *why = aeroserv_adaptive_last_error(ad);
+            /* the loop's own refusal as it words it; the run's (not a closed-loop checkpoint) as the run's */
+            const int loop_refused = aeroserv_adaptive_last_error(ad)[0] != '\0';
+            const char *why = loop_refused ? aeroserv_adaptive_last_error(ad) : aeroserv_closedloop_last_error(run);
             const char *hint = s == AEROSERV_ERR_SIZE_MISMATCH ? " (a longer run than [control] samples)" : "";
             if (ck->optional) {
                 progress_clear(prog);
@@ -250,8 +238,8 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
             }
             goto out;
         }
-        step0 = aeroserv_adaptive_get_step_count(ad);
-        r->restart_step = step0;
+        aeroserv_closedloop_get_result(run, &res);
+        r->restart_step = res.restart_step;
     }
     r->s = malloc((size_t)g->samples * sizeof *r->s);
     r->w = malloc((size_t)(g->samples * g->nps) * sizeof *r->w);
@@ -259,57 +247,28 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
         app_error("out of memory (%ld samples of %ld steps)", g->samples, g->nps);
         goto out;
     }
-    const long total = g->samples * g->nps;
-    const double t_run = progress_now();
-    const long unconverged0 = r->unconverged; /* those of the run before a restart */
+    run_progress rp = {prog, g, label, aeroserv_adaptive_get_step_count(ad), g->samples * g->nps, progress_now()};
     rc = 0;
-    for (long i = step0; i < total; i++) {
-        s = aeroserv_adaptive_step(ad);
-        if (s != AEROSERV_OK) {
-            r->status = s;
-            snprintf(r->msg, sizeof r->msg, "%s", aeroserv_adaptive_last_error(ad));
-            rc = 1;
-            break;
-        }
-        aeroserv_coupled_report rep;
-        aeroserv_coupled_get_report(cpl, &rep);
-        r->inner_total += rep.inner;
-        r->unconverged = unconverged0 + aeroserv_coupled_get_unconverged(cpl);
-        r->spring_unconverged = aeroserv_coupled_get_spring_unconverged(cpl);
-        if (ck->write && g->checkpoint_every > 0 && ((i + 1) % g->checkpoint_every == 0 || i + 1 == total)) {
-            blob_put(blob, r->inner_total, r->unconverged);
-            s = aeroserv_adaptive_checkpoint_write(ad, ck->write, blob, sizeof blob);
-            if (s != AEROSERV_OK) {
-                r->status = s;
-                snprintf(r->msg, sizeof r->msg, "checkpoint at step %ld: %s", i + 1, aeroserv_adaptive_last_error(ad));
-                rc = 1;
-                break;
-            }
-        }
-        if (prog->enabled) {
-            aeroserv_adaptive_step_record w;
-            aeroserv_adaptive_get_step_record(ad, i, &w);
-            const long k = aeroserv_adaptive_get_sample_count(ad);
-            double el = progress_now() - t_run, rate = el > 0 ? (double)(i + 1 - step0) / el : 0;
-            char eta[32];
-            progress_format_time(rate > 0 ? (double)(total - i - 1) / rate : -1, eta, sizeof eta);
-            progress_show(prog, i + 1 == total, "%s: sample %ld/%ld  omega t/2pi %.2f  alpha %+.3f deg  beta %+.3f deg  ETA %s",
-                          label, k, g->samples, w.t / g->period, w.alpha / DEG, w.beta / DEG, eta);
-        }
+    s = aeroserv_closedloop_run(run, show_progress, &rp);
+    if (s != AEROSERV_OK) {
+        r->status = s;
+        snprintf(r->msg, sizeof r->msg, "%s", aeroserv_closedloop_last_error(run));
+        rc = 1;
     }
-    r->wall_s = progress_now() - t_run;
+    r->wall_s = progress_now() - rp.t0;
     progress_clear(prog);
-    r->ns = aeroserv_adaptive_get_sample_count(ad);
-    r->nw = aeroserv_adaptive_get_step_count(ad);
+    aeroserv_closedloop_get_result(run, &res);
+    r->ns = res.samples;
+    r->nw = res.steps;
+    r->inner_total = res.inner_total;
+    r->unconverged = res.unconverged;
+    r->spring_unconverged = res.spring_unconverged;
+    r->env = res.envelope;
+    r->loads = res.loads;
     for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
     for (long i = 0; i < r->nw; i++) aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
-    r->env.struct_size = sizeof r->env;
-    aeroserv_adaptive_get_envelope(ad, &r->env);
-    r->loads.struct_size = sizeof r->loads;
-    aeroserv_adaptive_get_loads(ad, &r->loads);
 out:
-    aeroserv_adaptive_destroy(ad);
-    aeroserv_coupled_destroy(cpl);
+    aeroserv_closedloop_destroy(run);
     aeroserv_deformer_destroy(def);
     aeroserv_structure_destroy(st);
     aeroserv_flow_destroy(flow);

@@ -1,4 +1,4 @@
-/* closed_loop: adaptive flutter suppression assembled from the public handles.
+/* closed_loop: adaptive flutter suppression from the public handles and the closed-loop run.
  *
  * The NACA 64A006 section of the paper's Fig. 13 (2 DOF, the flap driven by the
  * actuator, M 0.85, U 3.0, beta_max 2 deg) on a small O-mesh, dual time stepping:
@@ -39,8 +39,7 @@ int main(int argc, char **argv)
     aeroserv_flow *flow = NULL;
     aeroserv_structure *st = NULL;
     aeroserv_deformer *def = NULL;
-    aeroserv_coupled *cpl = NULL;
-    aeroserv_adaptive *loop = NULL;
+    aeroserv_closedloop *run = NULL;
 
     /* airfoil and mesh */
     aeroserv_airfoil_params ap;
@@ -75,7 +74,8 @@ int main(int argc, char **argv)
     aeroserv_status s = aeroserv_flow_solve_steady(flow, &so, NULL);
     if (s != AEROSERV_ERR_NOT_CONVERGED && check(s, "steady flow", aeroserv_flow_last_error(flow))) goto out;
 
-    /* the 2-DOF typical section: the flap is moved by the actuator, its inertia neglected */
+    /* the 2-DOF typical section: the flap is moved by the actuator, its inertia neglected;
+     * the deformer's pivot and hinge are the coupled system's */
     aeroserv_structure_params sp;
     aeroserv_structure_params_init(&sp);
     sp.n_dof = 2;
@@ -98,58 +98,49 @@ int main(int argc, char **argv)
     dp.error_text_size = sizeof err;
     if (check(aeroserv_deformer_create(&dp, &def), "deformer", err)) goto out;
 
-    /* coupled system: T_e = 0.4 pi / omega_alpha split into sps dual-time steps */
-    const double te = 0.4 * PI / aeroserv_structure_get_omega_alpha(st), dt = te / (double)sps;
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
+    /* the closed-loop run: the paper's loop (defaults, beta_max 2 deg) on the coupled system,
+     * T_e = 0.4 pi / omega_alpha split into sps dual-time steps */
+    aeroserv_adaptive_params lp;
+    aeroserv_adaptive_params_init(&lp);
+    lp.beta_max = 2 * DEG;
+    lp.max_samples = samples;
+    aeroserv_closedloop_params cp;
+    aeroserv_closedloop_params_init(&cp);
     cp.flow = flow;
     cp.structure = st;
     cp.deformer = def;
-    cp.scheme = AEROSERV_COUPLED_DUAL;
-    cp.dt = dt;
-    cp.pivot_x = x_ea;
-    cp.hinge_x = x_hinge;
+    cp.adaptive = &lp;
+    cp.steps_per_sample = sps;
     cp.dual_max_inner = 20;
     cp.dual_orders = 2;
     cp.error_text = err;
     cp.error_text_size = sizeof err;
-    if (check(aeroserv_coupled_create(&cp, &cpl), "coupled", err)) goto out;
-
-    /* the adaptive loop: the paper's defaults, beta_max 2 deg */
-    aeroserv_adaptive_params lp;
-    aeroserv_adaptive_params_init(&lp);
-    lp.coupled = cpl;
-    lp.structure = st;
-    lp.dt = dt;
-    lp.t_e = te;
-    lp.beta_max = 2 * DEG;
-    lp.max_samples = samples;
-    lp.error_text = err;
-    lp.error_text_size = sizeof err;
-    if (check(aeroserv_adaptive_create(&lp, &loop), "adaptive loop", err)) goto out;
+    if (check(aeroserv_closedloop_create(&cp, &run), "closed loop", err)) goto out;
+    const aeroserv_adaptive *loop = aeroserv_closedloop_get_adaptive(run);
 
     static const char *phases[] = {"learning", "engaged", "open", "hold"};
     printf("sample  phase      y_filtered   command_deg  beta_deg  alpha_deg\n");
     for (long k = 0; k < samples; k++) {
         for (long i = 0; i < sps; i++)
-            if (check(aeroserv_adaptive_step(loop), "step", aeroserv_adaptive_last_error(loop))) goto out;
+            if (check(aeroserv_closedloop_step(run), "step", aeroserv_closedloop_last_error(run))) goto out;
         aeroserv_adaptive_sample r;
         aeroserv_adaptive_get_sample(loop, k, &r);
         printf("sample %3ld  %-9s %+11.4e  %+10.4f  %+8.4f  %+9.4f%s\n", r.k, phases[r.phase], r.y_filtered,
                r.command / DEG, r.beta / DEG, r.alpha / DEG, r.disturbed ? "  <- disturbance" : "");
     }
     /* the library's verdict on the pitch envelope */
-    aeroserv_adaptive_envelope env;
-    env.struct_size = sizeof env;
-    if (check(aeroserv_adaptive_get_envelope(loop, &env), "envelope", aeroserv_adaptive_last_error(loop))) goto out;
+    aeroserv_closedloop_result res = {.struct_size = sizeof res};
+    if (check(aeroserv_closedloop_get_result(run, &res), "result", aeroserv_closedloop_last_error(run))) goto out;
+    const aeroserv_adaptive_envelope env = res.envelope;
     static const char *verdicts[] = {"suppressed", "not suppressed", "undecided (before the disturbance)",
                                      "undecided (too short after the disturbance)"};
     printf("pitch amplitude: %.4f deg before the disturbance, %.4f in the period after, %.4f in the last: %s\n",
            env.before / DEG, env.first_after / DEG, env.last / DEG, verdicts[env.verdict]);
+    printf("inner iterations: %ld over %ld steps, %ld steps stopped at the cap\n", res.inner_total, res.steps,
+           res.unconverged);
     rc = 0;
 out:
-    aeroserv_adaptive_destroy(loop); /* dependants first */
-    aeroserv_coupled_destroy(cpl);
+    aeroserv_closedloop_destroy(run); /* dependants first */
     aeroserv_deformer_destroy(def);
     aeroserv_structure_destroy(st);
     aeroserv_flow_destroy(flow);

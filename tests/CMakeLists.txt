@@ -84,6 +84,11 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   add_test(NAME example.flutter_boundary COMMAND example_flutter_boundary 0.8 0.05 3)
   set_tests_properties(example.flutter_boundary PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7352 \\(bracket 1.7131 to 1.7574, 6 runs\\)")
+  # the closed-loop run of the library from a C program: 90 samples of 4 steps reach a
+  # verdict 18 samples after the disturbance, every step counted
+  add_test(NAME example.closed_loop COMMAND example_closed_loop 90 4)
+  set_tests_properties(example.closed_loop PROPERTIES LABELS example
+    PASS_REGULAR_EXPRESSION "in the last: (not )?suppressed\n.*inner iterations: [0-9]+ over 360 steps, [0-9]+ steps stopped")
   add_test(NAME example.open_loop_stable COMMAND example_open_loop 1.0 4 24)
   set_tests_properties(example.open_loop_stable PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "U 1: decaying, zeta \\+0\\.[0-9]+, .*; stable;")

@@ -22,6 +22,7 @@
 #include "aeroserv/identify.h"
 #include "aeroserv/checkpoint.h"
 #include "aeroserv/adaptive.h"
+#include "aeroserv/closedloop.h"
 #include "aeroserv/openloop.h"
 #include "aeroserv/forced.h"
 #include "aeroserv/flutter.h"

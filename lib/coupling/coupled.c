@@ -6,6 +6,7 @@
 
 #include "../common/common_internal.h"
 #include "coupled_internal.h"
+#include "coupled_setup.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
@@ -440,4 +441,28 @@ aeroserv_status aeroserv_coupled_get_acceleration(const aeroserv_coupled *c, dou
     aeroserv_structure_get_derivative(c->st, c->xs, &sl, servo_at(c, 0.0, sv), d);
     *acc = -0.5 * d[c->n] - (x_station - c->px) * d[c->n + 1];
     return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv__coupled_create_about(aeroserv_flow *flow, aeroserv_structure *structure,
+                                               aeroserv_deformer *deformer, const aeroserv__coupled_run *run,
+                                               char *err, size_t n, const char **field, aeroserv_coupled **out)
+{
+    aeroserv_coupled_params cp;
+    aeroserv_coupled_params_init(&cp);
+    cp.flow = flow;
+    cp.structure = structure;
+    cp.deformer = deformer;
+    cp.scheme = run->scheme;
+    cp.dt = run->dt;
+    if (deformer) aeroserv_deformer_get_points(deformer, &cp.pivot_x, &cp.pivot_y, &cp.hinge_x, &cp.hinge_y);
+    cp.dual_max_inner = run->dual_max_inner;
+    cp.dual_orders = run->dual_orders;
+    cp.dual_scheme = run->dual_scheme;
+    cp.dual_cfl = run->dual_cfl;
+    cp.log = run->log;
+    cp.log_user = run->log_user;
+    cp.error_text = err;
+    cp.error_text_size = n;
+    cp.error_field = field;
+    return aeroserv_coupled_create(&cp, out);
 }

@@ -9,6 +9,7 @@
 
 #include "../common/bytes_internal.h"
 #include "../common/common_internal.h"
+#include "coupled_setup.h"
 #include "aeroserv/checkpoint.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/openloop.h"
@@ -136,23 +137,9 @@ aeroserv_status aeroserv_openloop_create(const aeroserv_openloop_params *p, aero
     }
     /* the coupled system about the deformer's pivot and hinge: one source of both */
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_coupled_params cp;
-    aeroserv_coupled_params_init(&cp);
-    cp.flow = p->flow;
-    cp.structure = p->structure;
-    cp.deformer = p->deformer;
-    cp.scheme = p->scheme;
-    cp.dt = r->dt;
-    aeroserv_deformer_get_points(p->deformer, &cp.pivot_x, &cp.pivot_y, &cp.hinge_x, &cp.hinge_y);
-    cp.dual_max_inner = p->dual_max_inner;
-    cp.dual_orders = p->dual_orders;
-    cp.dual_scheme = p->dual_scheme;
-    cp.dual_cfl = p->dual_cfl;
-    cp.log = p->log;
-    cp.log_user = p->log_user;
-    cp.error_text = err;
-    cp.error_text_size = sizeof err;
-    st = aeroserv_coupled_create(&cp, &r->cpl);
+    const aeroserv__coupled_run run = {p->scheme,       r->dt,          p->dual_max_inner, p->dual_orders,
+                                       p->dual_scheme, p->dual_cfl,    p->log,            p->log_user};
+    st = aeroserv__coupled_create_about(p->flow, p->structure, p->deformer, &run, err, sizeof err, NULL, &r->cpl);
     if (st != AEROSERV_OK) {
         st = aeroserv__fail(&e, st, "%s", err[0] ? err : aeroserv_strerror(st));
         goto fail;
