@@ -322,3 +322,28 @@ void app_appendf(char *buf, size_t cap, size_t *len, const char *fmt, ...)
     if (n < 0) return;
     *len = *len + (size_t)n < cap ? *len + (size_t)n : cap - 1;
 }
+
+aeroserv_vtu_series *app_fields_series(const aeroserv_case *c, const char *dir, const char *name, long *every,
+                                       int *failed)
+{
+    int vtu = 1;
+    aeroserv_case_get_bool(c, "output", "vtu", &vtu);
+    *every = vtu ? app_int(c, "output", "fields_every") : 0;
+    *failed = 0;
+    if (*every <= 0) return NULL;
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_vtu_series *s = NULL;
+    if (aeroserv_vtu_series_create(dir, name, &s, err, sizeof err) != AEROSERV_OK) {
+        app_error("%s", err);
+        *failed = 1;
+    }
+    return s;
+}
+
+int app_fields_add(aeroserv_vtu_series *s, aeroserv_flow *flow, long step, long every, double t)
+{
+    if (!s || every <= 0 || step % every != 0) return 0;
+    if (aeroserv_vtu_series_add(s, flow, t) == AEROSERV_OK) return 0;
+    app_error("%s", aeroserv_vtu_series_last_error(s));
+    return -1;
+}

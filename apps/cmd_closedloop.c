@@ -38,6 +38,7 @@ typedef struct cl_cfg {
     size_t n;
     long checkpoint_every;         /* flow steps; 0 = no checkpoints */
     int quiet;
+    const char *fields_dir;        /* [output] fields_every's series go there (NULL: none, as in ensembles) */
 } cl_cfg;
 
 /* Where a run writes its checkpoints and where it continues from. */
@@ -149,15 +150,24 @@ typedef struct run_progress {
     const char *label;
     long step0, total;
     double t0;
+    aeroserv_flow *flow;
+    aeroserv_vtu_series *fields; /* [output] fields_every: the series (NULL: none) */
+    long fields_every;
+    int failed;
 } run_progress;
 
 static int show_progress(void *user, const aeroserv_closedloop *run, long step)
 {
     run_progress *rp = user;
-    if (!rp->prog->enabled) return 0;
     const aeroserv_adaptive *ad = aeroserv_closedloop_get_adaptive(run);
     aeroserv_adaptive_step_record w;
     aeroserv_adaptive_get_step_record(ad, step - 1, &w);
+    if (app_fields_add(rp->fields, rp->flow, step, rp->fields_every, w.t) != 0) {
+        progress_clear(rp->prog);
+        rp->failed = 1;
+        return 1;
+    }
+    if (!rp->prog->enabled) return 0;
     const long k = aeroserv_adaptive_get_sample_count(ad);
     double el = progress_now() - rp->t0, rate = el > 0 ? (double)(step - rp->step0) / el : 0;
     char eta[32];
@@ -247,9 +257,25 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
         app_error("out of memory (%ld samples of %ld steps)", g->samples, g->nps);
         goto out;
     }
-    run_progress rp = {prog, g, label, aeroserv_adaptive_get_step_count(ad), g->samples * g->nps, progress_now()};
+    run_progress rp = {prog, g, label, aeroserv_adaptive_get_step_count(ad), g->samples * g->nps, progress_now(),
+                       flow, NULL, 0, 0};
+    if (g->fields_dir) {
+        /* the closed and the open loop's fields, each a series of its own (not for ensembles) */
+        rp.fields = app_fields_series(c, g->fields_dir, open_loop ? "closedloop_open_fields" : "closedloop_fields",
+                                      &rp.fields_every, &rp.failed);
+        if (rp.failed || app_fields_add(rp.fields, flow, rp.step0, rp.fields_every, 0.0) != 0) {
+            aeroserv_vtu_series_destroy(rp.fields);
+            rc = -1;
+            goto out;
+        }
+    }
     rc = 0;
     s = aeroserv_closedloop_run(run, show_progress, &rp);
+    aeroserv_vtu_series_destroy(rp.fields);
+    if (rp.failed) {
+        rc = -1;
+        goto out;
+    }
     if (s != AEROSERV_OK) {
         r->status = s;
         snprintf(r->msg, sizeof r->msg, "%s", aeroserv_closedloop_last_error(run));
@@ -1052,6 +1078,7 @@ int cmd_closedloop(const app_options *o)
                        restart[0] && access(restart_open, F_OK) == 0 ? restart_open : NULL, 1};
 
     const char *name = app_string(c, "case", "name");
+    g.fields_dir = dir;
     if (run_loop(c, &g, 0, &ck_closed, &rc_closed, &prog, "closed loop") < 0) goto out;
     if (rc_closed.status != AEROSERV_OK) {
         app_error("closed loop: %s", rc_closed.msg);

@@ -231,6 +231,8 @@ typedef struct ol_app {
     int n_snap;
     int failed;           /* a snapshot could not be written */
     double t_start;
+    aeroserv_vtu_series *fields; /* [output] fields_every: the series (NULL: none) */
+    long fields_every;
 } ol_app;
 
 /* [openloop] snapshots: comma-separated times in pitch periods, >= 0. */
@@ -274,12 +276,17 @@ static int openloop_step(void *user, const ol_run *r, long step)
             return 1;
         }
     }
+    double v[OL_NCOL];
+    ol_row(r, step, v);
+    if (app_fields_add(a->fields, r->flow, step, a->fields_every, v[OL_T]) != 0) {
+        progress_clear(&a->prog);
+        a->failed = 1;
+        return 1;
+    }
     if (a->prog.enabled && step > r->step0) {
         double el = progress_now() - a->t_start, rate = el > 0 ? (double)(step - r->step0) / el : 0;
         char eta[32];
         progress_format_time(rate > 0 ? (double)(r->total - step) / rate : -1, eta, sizeof eta);
-        double v[OL_NCOL];
-        ol_row(r, step, v);
         progress_show(&a->prog, step == r->total,
                       "step %ld/%ld  period %.2f/%g  t %.4g  inner %d  alpha %+.3f deg  h/b %+.4f  ETA %s", step,
                       r->total, v[OL_WT], r->periods, v[OL_T], r->inner_last, v[OL_ALPHA], v[OL_H], eta);
@@ -393,6 +400,8 @@ int cmd_openloop(const app_options *o)
     app.mesh = m;
     app.dir = dir;
     app.vtu = vtu;
+    app.fields = app_fields_series(c, dir, "openloop_fields", &app.fields_every, &app.failed);
+    if (app.failed) goto out;
     /* snapshot steps need the step count: periods * steps per period, known once the
      * step is; the run computes it the same way */
     {
@@ -510,6 +519,7 @@ int cmd_openloop(const app_options *o)
     rc = er == 0 ? 0 : 1;
 out:
     progress_clear(&app.prog);
+    aeroserv_vtu_series_destroy(app.fields);
     free(sum);
     ol_run_free(&run);
     aeroserv_structure_destroy(st);

@@ -377,6 +377,39 @@ AEROSERV_API aeroserv_status aeroserv_flow_get_residual(aeroserv_flow *flow, dou
  */
 AEROSERV_API aeroserv_status aeroserv_flow_write_vtu(aeroserv_flow *flow, const char *path);
 
+/** @brief A time series of flow fields for ParaView: VTU files and their `.pvd` collection. */
+typedef struct aeroserv_vtu_series aeroserv_vtu_series;
+
+/**
+ * @brief Start a series DIR/NAME.pvd of snapshots DIR/NAME_000000.vtu, NAME_000001.vtu, ...
+ *        Nothing is written until the first snapshot.
+ * @param[in] dir an existing directory. @param[in] name the files' stem (no '/').
+ * @param[out] out the series. @param[out] error_text optional message buffer.
+ * @param[in] error_text_size its size.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, an empty name or one with '/');
+ *         AEROSERV_ERR_NO_MEMORY. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_vtu_series_create(const char *dir, const char *name, aeroserv_vtu_series **out,
+                                                        char *error_text, size_t error_text_size);
+
+/**
+ * @brief Write the flow's fields on its current (moving) grid as the next snapshot, at
+ *        @p time, and rewrite the collection with it: each file atomically, so that an
+ *        interrupted run leaves a valid series of the snapshots written so far.
+ * @return AEROSERV_OK; AEROSERV_ERR_IO (naming the file); AEROSERV_ERR_INVALID_ARG (NULL, a
+ *         time not finite or not after the previous one); AEROSERV_ERR_NO_MEMORY. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_vtu_series_add(aeroserv_vtu_series *s, aeroserv_flow *flow, double time);
+
+/** @brief Snapshots written. @param[in] s series (NULL: 0). @since 0.3 */
+AEROSERV_API long aeroserv_vtu_series_get_count(const aeroserv_vtu_series *s);
+
+/** @brief Latest failure text. @param[in] s series. @since 0.3 */
+AEROSERV_API const char *aeroserv_vtu_series_last_error(const aeroserv_vtu_series *s);
+
+/** @brief Destroy (NULL accepted); the files stay. @param[in] s series. @since 0.3 */
+AEROSERV_API void aeroserv_vtu_series_destroy(aeroserv_vtu_series *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -54,6 +54,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     SECTION("output", "What is written, and where."),
     STRING("output", "dir", "out", "directory of the result files (created if missing)"),
     BOOL("output", "vtu", "true", "write VTU snapshots for ParaView"),
+    INT("output", "fields_every", "0", I, 0, 1000000000, I, "", "openloop, forced, closedloop: the flow fields every this many steps, a VTU series with a ParaView .pvd (0: none)"),
     BOOL("output", "png", "true", "write PNG plots"),
     BOOL("output", "su2", "false", "write the mesh in SU2 format"),
     CHOICE("output", "progress", "auto", "auto|always|never", "progress display on standard error; auto = when it is a terminal"),

@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "aeroserv/aeroserv.h"
 #include "aeroserv/flow.h"
@@ -584,6 +586,63 @@ static void test_threads_bit_identical(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* A VTU series: the collection names the snapshots in time order, each written; bad names
+ * and times refused; an unwritable snapshot leaves the collection as it was. */
+static void test_vtu_series(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/aeroserv_test_series_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    aeroserv_mesh *m = gen_mesh("NACA0012", 0, 0);
+    aeroserv_flow *f = make_flow(m, 0.5, 0.0, 0);
+    char err[256] = "";
+    aeroserv_vtu_series *s = NULL;
+    assert_int_equal(aeroserv_vtu_series_create(dir, "a/b", &s, err, sizeof err), AEROSERV_ERR_INVALID_ARG);
+    assert_null(s);
+    assert_non_null(strstr(err, "without '/'"));
+    assert_int_equal(aeroserv_vtu_series_create(dir, "flow", &s, err, sizeof err), AEROSERV_OK);
+    assert_int_equal(aeroserv_vtu_series_get_count(s), 0);
+    assert_int_equal(aeroserv_vtu_series_add(s, f, 0.0), AEROSERV_OK);
+    assert_int_equal(aeroserv_vtu_series_add(s, f, 0.5), AEROSERV_OK);
+    assert_int_equal(aeroserv_vtu_series_add(s, f, 0.5), AEROSERV_ERR_INVALID_ARG); /* not after the last */
+    assert_int_equal(aeroserv_vtu_series_add(s, f, NAN), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_vtu_series_get_count(s), 2);
+    char path[512], buf[4096];
+    snprintf(path, sizeof path, "%s/flow.pvd", dir);
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = 0;
+    fclose(fp);
+    assert_non_null(strstr(buf, "<DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"flow_000000.vtu\"/>"));
+    assert_non_null(strstr(buf, "<DataSet timestep=\"0.5\" group=\"\" part=\"0\" file=\"flow_000001.vtu\"/>"));
+    assert_null(strstr(buf, "flow_000002.vtu"));
+    /* the next snapshot's path taken by a directory: refused, the collection unchanged */
+    char blocker[512];
+    snprintf(blocker, sizeof blocker, "%s/flow_000002.vtu", dir);
+    assert_int_equal(mkdir(blocker, 0700), 0);
+    assert_int_equal(aeroserv_vtu_series_add(s, f, 1.0), AEROSERV_ERR_IO);
+    assert_non_null(strstr(aeroserv_vtu_series_last_error(s), "flow_000002.vtu"));
+    assert_int_equal(aeroserv_vtu_series_get_count(s), 2);
+    fp = fopen(path, "r");
+    assert_non_null(fp);
+    n = fread(buf, 1, sizeof buf - 1, fp);
+    buf[n] = 0;
+    fclose(fp);
+    assert_null(strstr(buf, "flow_000002.vtu"));
+    aeroserv_vtu_series_destroy(s);
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/flow_%06d.vtu", dir, k);
+        assert_int_equal(remove(path), 0); /* each snapshot was written */
+    }
+    snprintf(path, sizeof path, "%s/flow.pvd", dir);
+    remove(path);
+    rmdir(blocker);
+    rmdir(dir);
+    aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -599,6 +658,7 @@ int main(void)
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_unmapped_and_wallless_meshes),
         cmocka_unit_test(test_threads_bit_identical),
+        cmocka_unit_test(test_vtu_series),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
