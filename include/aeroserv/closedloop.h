@@ -55,6 +55,8 @@ typedef struct aeroserv_closedloop_params {
     double dual_orders;                        /**< dual: inner residual drop, orders (default 2) */
     int dual_scheme;                           /**< dual: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_NEWTON */
     double dual_cfl;                           /**< dual: pseudo-time CFL number (default 1000) */
+    int dual_passes;                           /**< dual: coupling passes per step (default 1: staggered;
+                                                    aeroserv_coupled_params.dual_passes) */
     const char *checkpoint_path;               /**< checkpoint file written during the run (NULL: none) */
     long checkpoint_every;                     /**< write it every this many steps and after the last (0: none) */
     aeroserv_log_fn log;                       /**< optional log callback (the loop's warnings) */

@@ -64,6 +64,12 @@ typedef struct aeroserv_coupled_params {
      *  this struct (a static string, spelt as here), else NULL; the case binding maps it to
      *  a case key (aeroserv_case_key_of). Default NULL. @since 0.3 */
     const char **error_field;
+    /** dual: coupling passes per step, 1..8 (default 1: the staggered scheme, the structure
+     *  predicted, the flow converged on its grid, the structure corrected). With k > 1 the
+     *  grid is moved again to the corrected structure after each pass's inner iterations and
+     *  the flow converged on it (strong coupling; aeroserv_flow_dual_opts.passes);
+     *  docs/theory.md §9. @since 0.3 */
+    int dual_passes;
 } aeroserv_coupled_params;
 
 /** @brief What the last step did. */

@@ -224,6 +224,12 @@ typedef struct aeroserv_flow_dual_opts {
                                   (default 30) @since 0.3 */
     double krylov_tol;       /**< Newton-Krylov: relative linear residual asked of GMRES, (0, 1)
                                   (default 0.05) @since 0.3 */
+    int passes;              /**< moving grid: the grid at t_{n+1} is asked for this many times, 1..8
+                                  (default 1): after the inner iterations of pass k converged (or stopped
+                                  at max_inner) the motion callback is called again with stage k (k >= 1)
+                                  and the flow state of that pass, and the iterations go on from it on
+                                  the new grid; a coupled system corrects its structure there (strong
+                                  coupling) @since 0.3 */
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */

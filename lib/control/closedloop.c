@@ -43,6 +43,7 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     p->dual_orders = 2.0;
     p->dual_scheme = AEROSERV_STEADY_LUSGS;
     p->dual_cfl = 1000.0;
+    p->dual_passes = 1;
 }
 
 void aeroserv_closedloop_destroy(aeroserv_closedloop *r)
@@ -119,8 +120,8 @@ aeroserv_status aeroserv_closedloop_create(const aeroserv_closedloop_params *p, 
     /* the coupled system about the deformer's pivot and hinge: one source of both */
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     const char *field = NULL;
-    const aeroserv__coupled_run run = {p->scheme,       r->dt,          p->dual_max_inner, p->dual_orders,
-                                       p->dual_scheme, p->dual_cfl,    p->log,            p->log_user};
+    const aeroserv__coupled_run run = {p->scheme,   r->dt,          p->dual_max_inner, p->dual_orders, p->dual_scheme,
+                                       p->dual_cfl, p->dual_passes, p->log,            p->log_user};
     st = aeroserv__coupled_create_about(p->flow, p->structure, p->deformer, &run, err, sizeof err, &field, &r->cpl);
     if (st != AEROSERV_OK) {
         st = aeroserv__fail_field(&e, st, field, "%s", err[0] ? err : aeroserv_strerror(st));

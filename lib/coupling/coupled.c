@@ -23,6 +23,7 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->dual_orders = 2.0;
     p->dual_scheme = AEROSERV_STEADY_LUSGS;
     p->dual_cfl = 1000.0;
+    p->dual_passes = 1;
 }
 
 long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c) { return c ? c->unconverged : 0; }
@@ -118,6 +119,11 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
                             p->dual_max_inner, p->dual_orders);
         goto fail;
     }
+    if (p->dual_passes < 1 || p->dual_passes > 8) {
+        st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dual_passes",
+                                  "coupled: dual_passes = %d: out of range (1 to 8)", p->dual_passes);
+        goto fail;
+    }
     if ((p->dual_scheme != AEROSERV_STEADY_LUSGS && p->dual_scheme != AEROSERV_STEADY_NEWTON) || !(p->dual_cfl > 0)) {
         st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, !(p->dual_cfl > 0) ? "dual_cfl" : "dual_scheme",
                                   "coupled: dual_scheme = %d, dual_cfl = %g: out of range",
@@ -186,6 +192,7 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     c->dual_orders = p->dual_orders;
     c->dual_scheme = p->dual_scheme;
     c->dual_cfl = p->dual_cfl;
+    c->dual_passes = p->dual_passes;
     c->n = aeroserv_structure_get_ndof(c->st);
     c->nn = aeroserv_flow_get_n_nodes(p->flow);
     c->gx = aeroserv__malloc_array(2 * c->nn, sizeof(double));
@@ -300,12 +307,20 @@ static aeroserv_status explicit_stage(void *user, int stage, double t, const aer
     return place(c, c->xsk, beta2, x, y);
 }
 
+static aeroserv_status bdf_solve(aeroserv_coupled *c, const aeroserv_structure_loads *sl, double *out);
+
+/* Dual time: stage 0 the predicted structure's grid; stage k > 0 (coupling pass k + 1) the
+ * structure corrected with the loads of the pass just converged. */
 static aeroserv_status dual_motion(void *user, int stage, double t, const aeroserv_flow *f, double *x, double *y)
 {
-    (void)stage;
     (void)t;
-    (void)f;
     aeroserv_coupled *c = user;
+    if (stage > 0) {
+        aeroserv_structure_loads sl;
+        loads_of(f, &sl);
+        aeroserv_status st = bdf_solve(c, &sl, c->xsk);
+        if (st != AEROSERV_OK) return st;
+    }
     return place(c, c->xsk, c->beta1, x, y);
 }
 
@@ -388,6 +403,7 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         o.orders = c->dual_orders;
         o.scheme = c->dual_scheme;
         o.cfl = c->dual_cfl;
+        o.passes = c->dual_passes;
         aeroserv_flow_dual_report r;
         st = aeroserv_flow_step_dual(c->flow, c->dt, dual_motion, c, &o, &r);
         if (st != AEROSERV_OK) {
@@ -459,6 +475,7 @@ aeroserv_status aeroserv__coupled_create_about(aeroserv_flow *flow, aeroserv_str
     cp.dual_orders = run->dual_orders;
     cp.dual_scheme = run->dual_scheme;
     cp.dual_cfl = run->dual_cfl;
+    cp.dual_passes = run->dual_passes > 0 ? run->dual_passes : 1;
     cp.log = run->log;
     cp.log_user = run->log_user;
     cp.error_text = err;

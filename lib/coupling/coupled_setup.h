@@ -16,6 +16,7 @@ typedef struct aeroserv__coupled_run {
     double dual_orders;
     int dual_scheme;
     double dual_cfl;
+    int dual_passes; /* 0: 1 */
     aeroserv_log_fn log;
     void *log_user;
 } aeroserv__coupled_run;

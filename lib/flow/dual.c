@@ -20,6 +20,51 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->omega = 1.0;
     o->krylov_max = 30;
     o->krylov_tol = 0.05;
+    o->passes = 1;
+}
+
+/* Put the grid of t_{n+1} from the motion callback (stage) in place: swept areas S(n->n+1)
+ * from the step's start, the dual areas V^{n+1}, the normals of the new grid, the BDF2
+ * grid fluxes. AEROSERV_OK, the callback's failure, or BAD_MESH (a folded dual cell). */
+static aeroserv_status place_grid(aeroserv_flow *f, aeroserv_flow_motion_fn motion, void *user, int stage, double t,
+                                  int bdf2)
+{
+    const size_t nn = f->nn;
+    memcpy(f->xs, f->x, nn * sizeof(double));
+    memcpy(f->ys, f->y, nn * sizeof(double));
+    aeroserv_status st = motion(user, stage, t, f, f->xs, f->ys);
+    if (st != AEROSERV_OK) {
+        if (f->err.text[0] == '\0' || f->err.status != st)
+            aeroserv__fail(&f->err, st, "dual step: the motion callback failed: %s", aeroserv_strerror(st));
+        return st;
+    }
+    aeroserv__flow_metrics(f, f->x0, f->y0, f->xs, f->ys); /* se, sw = S(n->n+1); vol = V^{n+1} */
+    memcpy(f->x, f->xs, nn * sizeof(double));
+    memcpy(f->y, f->ys, nn * sizeof(double));
+    f->moving = 1;
+    for (size_t i = 0; i < nn; i++) {
+        if (!(f->vol[i] > 0))
+            return aeroserv__fail(&f->err, AEROSERV_ERR_BAD_MESH,
+                                  "dual step: moved grid folds at node %zu (%.6g, %.6g): dual area %.3g", i, f->x[i],
+                                  f->y[i], f->vol[i]);
+    }
+    /* keep S(n->n+1) for the next step, combine with S(n-1->n) for BDF2 */
+    memcpy(f->se_now, f->se, f->ne * sizeof(double));
+    memcpy(f->sw_now_wall, f->wall.sw, f->wall.n * sizeof(double));
+    memcpy(f->sw_now_far, f->far.sw, f->far.n * sizeof(double));
+    /* the spatial residual of BDF2 lives at t_{n+1}: normals of the new grid (any
+     * closed set of normals keeps uniform flow exact); dual areas stay the GCL ones */
+    memcpy(f->xs, f->vol, nn * sizeof(double));
+    aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+    memcpy(f->vol, f->xs, nn * sizeof(double));
+    memcpy(f->wall.sw, f->sw_now_wall, f->wall.n * sizeof(double));
+    memcpy(f->far.sw, f->sw_now_far, f->far.n * sizeof(double));
+    if (bdf2) {
+        for (size_t k = 0; k < f->ne; k++) f->se[k] = 1.5 * f->se_now[k] - 0.5 * f->se_prev[k];
+        for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = 1.5 * f->sw_now_wall[k] - 0.5 * f->sw_prev_wall[k];
+        for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = 1.5 * f->sw_now_far[k] - 0.5 * f->sw_prev_far[k];
+    }
+    return AEROSERV_OK;
 }
 
 /* R* = (a V w - b Vn wn + c Vm1 wm1)/dt + R - G/dt into f->res (moving: G in f->tmp). */
@@ -66,11 +111,12 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     }
     if (o.max_inner < 1 || !(o.orders > 0) || !(o.cfl > 0) || !(o.omega >= 1 && o.omega <= 4) ||
         (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5 && o.scheme != AEROSERV_STEADY_NEWTON) ||
-        o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1))
+        o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1) || o.passes < 1 ||
+        o.passes > 8)
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
-                              "krylov_max %d, krylov_tol %g)",
-                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol);
+                              "krylov_max %d, krylov_tol %g, passes %d)",
+                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes);
     aeroserv_status st = AEROSERV_OK;
     const size_t nn = f->nn;
     /* BDF2 only with an equal previous step */
@@ -87,42 +133,9 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     memcpy(f->vol0, f->vol, nn * sizeof(double));
     const int moving = motion != NULL;
     if (moving) {
-        memcpy(f->xs, f->x, nn * sizeof(double));
-        memcpy(f->ys, f->y, nn * sizeof(double));
-        st = motion(user, 0, f->time + dt, f, f->xs, f->ys);
-        if (st != AEROSERV_OK) {
-            if (f->err.text[0] == '\0' || f->err.status != st)
-                aeroserv__fail(&f->err, st, "dual step: the motion callback failed: %s", aeroserv_strerror(st));
-            return st;
-        }
-        aeroserv__flow_metrics(f, f->x0, f->y0, f->xs, f->ys); /* se, sw = S(n->n+1); vol = V^{n+1} */
-        memcpy(f->x, f->xs, nn * sizeof(double));
-        memcpy(f->y, f->ys, nn * sizeof(double));
-        f->moving = 1;
-        for (size_t i = 0; i < nn; i++) {
-            if (!(f->vol[i] > 0)) {
-                st = aeroserv__fail(&f->err, AEROSERV_ERR_BAD_MESH,
-                                    "dual step: moved grid folds at node %zu (%.6g, %.6g): dual area %.3g", i, f->x[i],
-                                    f->y[i], f->vol[i]);
-                goto restore;
-            }
-        }
-        /* keep S(n->n+1) for the next step, combine with S(n-1->n) for BDF2 */
-        memcpy(f->se_now, f->se, f->ne * sizeof(double));
-        memcpy(f->sw_now_wall, f->wall.sw, f->wall.n * sizeof(double));
-        memcpy(f->sw_now_far, f->far.sw, f->far.n * sizeof(double));
-        /* the spatial residual of BDF2 lives at t_{n+1}: normals of the new grid (any
-         * closed set of normals keeps uniform flow exact); dual areas stay the GCL ones */
-        memcpy(f->xs, f->vol, nn * sizeof(double));
-        aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
-        memcpy(f->vol, f->xs, nn * sizeof(double));
-        memcpy(f->wall.sw, f->sw_now_wall, f->wall.n * sizeof(double));
-        memcpy(f->far.sw, f->sw_now_far, f->far.n * sizeof(double));
-        if (bdf2) {
-            for (size_t k = 0; k < f->ne; k++) f->se[k] = 1.5 * f->se_now[k] - 0.5 * f->se_prev[k];
-            for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = 1.5 * f->sw_now_wall[k] - 0.5 * f->sw_prev_wall[k];
-            for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = 1.5 * f->sw_now_far[k] - 0.5 * f->sw_prev_far[k];
-        }
+        st = place_grid(f, motion, user, 0, f->time + dt, bdf2);
+        if (st == AEROSERV_ERR_BAD_MESH) goto restore;
+        if (st != AEROSERV_OK) return st;
     } else {
         memset(f->se_now, 0, f->ne * sizeof(double));
         memset(f->sw_now_wall, 0, f->wall.n * sizeof(double));
@@ -151,7 +164,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * Newton-Krylov step that still fails (or meets a singular ILU pivot) is done again by
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
-    int spent = 0;
+    int spent = 0, pass = 0;
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -245,6 +258,15 @@ retry:;
             st = aeroserv__flow_breakdown(f, bad, f->w);
             goto restore;
         }
+    }
+    if (moving && pass + 1 < o.passes) {
+        /* the next pass: the grid of t_{n+1} again, from this pass's flow (strong coupling) */
+        pass++;
+        spent += r.inner;
+        r.converged = 0;
+        st = place_grid(f, motion, user, pass, f->time + dt, bdf2);
+        if (st != AEROSERV_OK) goto restore;
+        goto retry;
     }
     r.inner += spent;
     /* shift the time levels */

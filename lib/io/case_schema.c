@@ -183,6 +183,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     REAL("control", "dual_orders", "2", X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
     CHOICE("control", "dual_scheme", "lusgs", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("control", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
+    INT("control", "dual_passes", "1", I, 1, 8, I, "", "dual time: coupling passes per step: 1 staggered (structure predicted, then corrected), 2 or more strong coupling"),
     BOOL("control", "compare_open_loop", "true", "also run the open loop (flap held at 0) with the same disturbance"),
     INT("control", "checkpoint_every", "0", I, 0, 1000000000, I, "", "write closedloop.checkpoint (and closedloop_open.checkpoint) in the output directory every this many flow steps and at the end; 0 = never"),
     STRING("control", "restart", "", "closedloop.checkpoint to continue a run from (same case; the open loop from closedloop_open.checkpoint beside it); empty = start afresh"),

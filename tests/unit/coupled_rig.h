@@ -26,6 +26,7 @@ typedef struct rig_spec {
     int dual_scheme;            /* 0: default (LU-SGS); AEROSERV_STEADY_NEWTON */
     double hinge_x;             /* > 0: the flap hinge of flow, deformer and coupled system; 0: none */
     double sor_omega;           /* > 0: the deformer's SOR factor; 0: its default */
+    int dual_passes;            /* > 0: coupling passes per dual step; 0: the default (1) */
 } rig_spec;
 
 typedef struct rig {
@@ -142,6 +143,7 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     if (p->dual_max_inner > 0) cp.dual_max_inner = p->dual_max_inner;
     if (p->dual_orders > 0) cp.dual_orders = p->dual_orders;
     if (p->dual_scheme) cp.dual_scheme = p->dual_scheme;
+    if (p->dual_passes > 0) cp.dual_passes = p->dual_passes;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }
 

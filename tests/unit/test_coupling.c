@@ -93,6 +93,34 @@ static void impulse_response(int scheme, double steps_per_period, double *h, dou
     rig_free(&r);
 }
 
+/* Strong coupling: the impulse response with 1, 2, 3 coupling passes per dual step (10
+ * steps per quarter period): the passes converge (the third changes the answer far less than
+ * the second), and every variant stays close to the explicit reference. */
+static void test_dual_passes_converge(void **state)
+{
+    (void)state;
+    double h[4], a[4];
+    for (int k = 0; k < 4; k++) {
+        rig_spec p;
+        spec_of(&p, 0.5, 3.0, k == 0 ? AEROSERV_COUPLED_EXPLICIT : AEROSERV_COUPLED_DUAL, k == 0 ? 4 * 1000 : 4 * 10);
+        p.dual_passes = k;
+        rig r;
+        rig_make_spec(&r, &p);
+        double dq[2] = {-0.02 * r.wa / 0.5, 0}, q[3];
+        assert_int_equal(aeroserv_coupled_add_velocity(r.c, dq), AEROSERV_OK);
+        quarter_period(&r, 0, q);
+        h[k] = q[0];
+        a[k] = q[1];
+        rig_free(&r);
+    }
+    print_message("quarter period after the impulse, 10 dual steps: h/b %.7f / %.7f / %.7f with 1 / 2 / 3 passes, "
+                  "alpha %.6f / %.6f / %.6f deg; explicit h/b %.7f, alpha %.6f deg\n",
+                  h[1], h[2], h[3], a[1] * 180 / PI, a[2] * 180 / PI, a[3] * 180 / PI, h[0], a[0] * 180 / PI);
+    assert_true(fabs(h[3] - h[2]) < 0.2 * fabs(h[2] - h[1]));
+    assert_true(fabs(a[3] - a[2]) < 0.2 * fabs(a[2] - a[1]));
+    for (int k = 1; k < 4; k++) assert_true(fabs(h[k] - h[0]) < 0.02 * fabs(h[0]));
+}
+
 static void test_explicit_and_dual_agree(void **state)
 {
     (void)state;
@@ -289,6 +317,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rest_stays_at_rest),
         cmocka_unit_test(test_explicit_and_dual_agree),
+        cmocka_unit_test(test_dual_passes_converge),
         cmocka_unit_test(test_servo_explicit_and_dual_agree),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_spring_cap_counted),
