@@ -144,7 +144,8 @@ typedef struct aeroserv_flow_steady_report {
  * @brief Grid motion for a time-accurate step: fill the node coordinates at stage time
  *        t (the caller's deformer), given the flow state of the previous stage.
  * @param user   the pointer given to aeroserv_flow_step().
- * @param stage  1..5.
+ * @param stage  aeroserv_flow_step(): 1..5; aeroserv_flow_step_dual(): 0, then 1 .. passes - 1
+ *               for the further coupling passes (aeroserv_flow_dual_opts.passes).
  * @param t      stage time t_n + alpha_stage * dt.
  * @param flow   the flow at the previous stage (const getters, loads).
  * @param x,y    n_nodes coordinates to fill (preset to the previous stage's).
