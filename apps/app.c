@@ -323,27 +323,33 @@ void app_appendf(char *buf, size_t cap, size_t *len, const char *fmt, ...)
     *len = *len + (size_t)n < cap ? *len + (size_t)n : cap - 1;
 }
 
-aeroserv_vtu_series *app_fields_series(const aeroserv_case *c, const char *dir, const char *name, long *every,
-                                       int *failed)
+int app_fields_open(const aeroserv_case *c, const char *dir, const char *name, app_fields *f)
 {
+    memset(f, 0, sizeof *f);
     int vtu = 1;
     aeroserv_case_get_bool(c, "output", "vtu", &vtu);
-    *every = vtu ? app_int(c, "output", "fields_every") : 0;
-    *failed = 0;
-    if (*every <= 0) return NULL;
+    f->every = vtu ? app_int(c, "output", "fields_every") : 0;
+    f->from = app_int(c, "output", "fields_from");
+    f->to = app_int(c, "output", "fields_to");
+    if (f->every <= 0) return 0;
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_vtu_series *s = NULL;
-    if (aeroserv_vtu_series_create(dir, name, &s, err, sizeof err) != AEROSERV_OK) {
+    if (aeroserv_vtu_series_create(dir, name, &f->s, err, sizeof err) != AEROSERV_OK) {
         app_error("%s", err);
-        *failed = 1;
+        return -1;
     }
-    return s;
+    return 0;
 }
 
-int app_fields_add(aeroserv_vtu_series *s, aeroserv_flow *flow, long step, long every, double t)
+int app_fields_add(app_fields *f, aeroserv_flow *flow, long step, double t)
 {
-    if (!s || every <= 0 || step % every != 0) return 0;
-    if (aeroserv_vtu_series_add(s, flow, t) == AEROSERV_OK) return 0;
-    app_error("%s", aeroserv_vtu_series_last_error(s));
+    if (!f->s || step % f->every != 0 || step < f->from || (f->to > 0 && step > f->to)) return 0;
+    if (aeroserv_vtu_series_add(f->s, flow, t) == AEROSERV_OK) return 0;
+    app_error("%s", aeroserv_vtu_series_last_error(f->s));
     return -1;
+}
+
+void app_fields_close(app_fields *f)
+{
+    aeroserv_vtu_series_destroy(f->s);
+    f->s = NULL;
 }

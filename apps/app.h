@@ -62,14 +62,18 @@ int app_gnuplot(const char *script, const char *png_tmp, const char *png);
 /* With scheme = explicit: refuse a time step span/n above the flow's stable step dt_stable,
  * naming the case key [section] key that set n (span is called `what` in the message).
  * 0 when it is stable, -1 refused (reported). */
-/* [output] fields_every (steps; 0 or [output] vtu = false: none): a VTU series of the flow
- * fields DIR/NAME.pvd with DIR/NAME_NNNNNN.vtu; NULL when none is asked for or on an error
- * (reported, *failed set). */
-aeroserv_vtu_series *app_fields_series(const aeroserv_case *c, const char *dir, const char *name, long *every,
-                                       int *failed);
-/* The snapshot of step `step` at flow time t when step is a multiple of every; 0, or -1 on
- * an error (reported). A NULL series does nothing. */
-int app_fields_add(aeroserv_vtu_series *s, aeroserv_flow *flow, long step, long every, double t);
+/* [output] fields_every (steps; 0 or [output] vtu = false: none), fields_from, fields_to: a
+ * VTU series of the flow fields DIR/NAME.pvd with DIR/NAME_NNNNNN.vtu. */
+typedef struct app_fields {
+    aeroserv_vtu_series *s; /* NULL: none asked for */
+    long every, from, to;
+} app_fields;
+/* 0 (f->s NULL when none is asked for), -1 on an error (reported). */
+int app_fields_open(const aeroserv_case *c, const char *dir, const char *name, app_fields *f);
+/* The snapshot of step `step` at flow time t when step is a multiple of every within
+ * from .. to (to 0: no end); 0, or -1 on an error (reported). */
+int app_fields_add(app_fields *f, aeroserv_flow *flow, long step, double t);
+void app_fields_close(app_fields *f);
 
 int app_check_explicit_step(const aeroserv_case *c, const char *section, const char *key, const char *what, long n,
                             double span, double dt_stable);

@@ -151,8 +151,7 @@ typedef struct run_progress {
     long step0, total;
     double t0;
     aeroserv_flow *flow;
-    aeroserv_vtu_series *fields; /* [output] fields_every: the series (NULL: none) */
-    long fields_every;
+    app_fields fields;    /* [output] fields_every: the series */
     int failed;
 } run_progress;
 
@@ -162,7 +161,7 @@ static int show_progress(void *user, const aeroserv_closedloop *run, long step)
     const aeroserv_adaptive *ad = aeroserv_closedloop_get_adaptive(run);
     aeroserv_adaptive_step_record w;
     aeroserv_adaptive_get_step_record(ad, step - 1, &w);
-    if (app_fields_add(rp->fields, rp->flow, step, rp->fields_every, w.t) != 0) {
+    if (app_fields_add(&rp->fields, rp->flow, step, w.t) != 0) {
         progress_clear(rp->prog);
         rp->failed = 1;
         return 1;
@@ -259,20 +258,22 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
         goto out;
     }
     run_progress rp = {prog, g, label, aeroserv_adaptive_get_step_count(ad), g->samples * g->nps, progress_now(),
-                       flow, NULL, 0, 0};
+                       flow, {NULL, 0, 0, 0}, 0};
     if (g->fields_dir) {
-        /* the closed and the open loop's fields, each a series of its own (not for ensembles) */
-        rp.fields = app_fields_series(c, g->fields_dir, open_loop ? "closedloop_open_fields" : "closedloop_fields",
-                                      &rp.fields_every, &rp.failed);
-        if (rp.failed || app_fields_add(rp.fields, flow, rp.step0, rp.fields_every, 0.0) != 0) {
-            aeroserv_vtu_series_destroy(rp.fields);
+        /* the closed and the open loop's fields, each a series of its own (not for ensembles);
+         * the first snapshot at the run's start (the restart step after a restart) */
+        aeroserv_adaptive_step_record w0 = {0};
+        if (rp.step0 > 0) aeroserv_adaptive_get_step_record(ad, rp.step0 - 1, &w0);
+        if (app_fields_open(c, g->fields_dir, open_loop ? "closedloop_open_fields" : "closedloop_fields", &rp.fields) != 0 ||
+            app_fields_add(&rp.fields, flow, rp.step0, w0.t) != 0) {
+            app_fields_close(&rp.fields);
             rc = -1;
             goto out;
         }
     }
     rc = 0;
     s = aeroserv_closedloop_run(run, show_progress, &rp);
-    aeroserv_vtu_series_destroy(rp.fields);
+    app_fields_close(&rp.fields);
     if (rp.failed) {
         rc = -1;
         goto out;

@@ -123,8 +123,7 @@ typedef struct forced_ctx {
     const aeroserv_mesh *m;
     const char *dir;
     aeroserv_flow *flow;
-    aeroserv_vtu_series *fields; /* [output] fields_every: the series (NULL: none) */
-    long fields_every;
+    app_fields *fields;   /* [output] fields_every: the series */
 } forced_ctx;
 
 static int after_step(void *user, const aeroserv_forced *run, long s)
@@ -137,7 +136,7 @@ static int after_step(void *user, const aeroserv_forced *run, long s)
         }
     aeroserv_forced_row v;
     aeroserv_forced_get_row(run, s, &v);
-    if (app_fields_add(x->fields, x->flow, s, x->fields_every, v.t) != 0) {
+    if (app_fields_add(x->fields, x->flow, s, v.t) != 0) {
         progress_clear(x->prog);
         x->failed = 1;
         return 1;
@@ -162,7 +161,7 @@ int cmd_forced(const app_options *o)
     aeroserv_flow *flow = NULL;
     aeroserv_deformer *def = NULL;
     aeroserv_forced *run = NULL;
-    aeroserv_vtu_series *fields = NULL;
+    app_fields fields = {NULL, 0, 0, 0};
     char dir[4096];
     double snap_ph[MAX_SNAPSHOTS];
     char snap_label[MAX_SNAPSHOTS][32];
@@ -236,13 +235,12 @@ int cmd_forced(const app_options *o)
     progress_init(&prog, progress_wanted(c, o->quiet));
     for (int k = 0; k < n_snap; k++)
         if (x.snap_step[k] == 0 && write_snapshot(flow, m, dir, snap_label[k], vtu) != 0) goto out;
-    x.fields = app_fields_series(c, dir, "forced_fields", &x.fields_every, &x.failed);
-    if (x.failed) goto out;
-    fields = x.fields;
+    if (app_fields_open(c, dir, "forced_fields", &fields) != 0) goto out;
+    x.fields = &fields;
     {
         aeroserv_forced_row v0;
         aeroserv_forced_get_row(run, 0, &v0);
-        if (app_fields_add(x.fields, flow, 0, x.fields_every, v0.t) != 0) goto out;
+        if (app_fields_add(&fields, flow, 0, v0.t) != 0) goto out;
     }
     x.t_run = progress_now();
     st = aeroserv_forced_run(run, after_step, &x);
@@ -341,7 +339,7 @@ int cmd_forced(const app_options *o)
     rc = 0;
 out:
     progress_clear(&prog);
-    aeroserv_vtu_series_destroy(fields);
+    app_fields_close(&fields);
     aeroserv_forced_destroy(run);
     aeroserv_deformer_destroy(def);
     aeroserv_flow_destroy(flow);

@@ -231,8 +231,7 @@ typedef struct ol_app {
     int n_snap;
     int failed;           /* a snapshot could not be written */
     double t_start;
-    aeroserv_vtu_series *fields; /* [output] fields_every: the series (NULL: none) */
-    long fields_every;
+    app_fields fields;    /* [output] fields_every: the series */
 } ol_app;
 
 /* [openloop] snapshots: comma-separated times in pitch periods, >= 0. */
@@ -278,7 +277,7 @@ static int openloop_step(void *user, const ol_run *r, long step)
     }
     double v[OL_NCOL];
     ol_row(r, step, v);
-    if (app_fields_add(a->fields, r->flow, step, a->fields_every, v[OL_T]) != 0) {
+    if (app_fields_add(&a->fields, r->flow, step, v[OL_T]) != 0) {
         progress_clear(&a->prog);
         a->failed = 1;
         return 1;
@@ -400,8 +399,7 @@ int cmd_openloop(const app_options *o)
     app.mesh = m;
     app.dir = dir;
     app.vtu = vtu;
-    app.fields = app_fields_series(c, dir, "openloop_fields", &app.fields_every, &app.failed);
-    if (app.failed) goto out;
+    if (app_fields_open(c, dir, "openloop_fields", &app.fields) != 0) goto out;
     /* snapshot steps need the step count: periods * steps per period, known once the
      * step is; the run computes it the same way */
     {
@@ -519,7 +517,7 @@ int cmd_openloop(const app_options *o)
     rc = er == 0 ? 0 : 1;
 out:
     progress_clear(&app.prog);
-    aeroserv_vtu_series_destroy(app.fields);
+    app_fields_close(&app.fields);
     free(sum);
     ol_run_free(&run);
     aeroserv_structure_destroy(st);

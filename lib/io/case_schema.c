@@ -55,6 +55,8 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     STRING("output", "dir", "out", "directory of the result files (created if missing)"),
     BOOL("output", "vtu", "true", "write VTU snapshots for ParaView"),
     INT("output", "fields_every", "0", I, 0, 1000000000, I, "", "openloop, forced, closedloop: the flow fields every this many steps, a VTU series with a ParaView .pvd (0: none)"),
+    INT("output", "fields_from", "0", I, 0, 1000000000, I, "", "the series' first step (fields_every)"),
+    INT("output", "fields_to", "0", I, 0, 1000000000, I, "", "the series' last step (0: the end of the run)"),
     BOOL("output", "png", "true", "write PNG plots"),
     BOOL("output", "su2", "false", "write the mesh in SU2 format"),
     CHOICE("output", "progress", "auto", "auto|always|never", "progress display on standard error; auto = when it is a terminal"),

@@ -15,6 +15,11 @@ nodes=$((48 * 12)) # the O-mesh's nodes: n_surface x n_layers
   --set openloop.steps_per_period=16 --set output.fields_every=8 --no-png --quiet --output "$work/ol" \
   > "$work/ol.txt" 2> "$work/ol.err" || { cat "$work/ol.err"; fail "openloop"; }
 "$py" "$src/tests/python/read_series.py" "$work/ol/openloop_fields.pvd" $nodes 5 moving || fail "openloop series"
+# a window: fields_from 8, fields_to 24, every 8: steps 8, 16, 24
+"$exe" openloop "$src/cases/fig07_naca64a006_2dof.ini" $small --set openloop.periods=2 \
+  --set openloop.steps_per_period=16 --set output.fields_every=8 --set output.fields_from=8 --set output.fields_to=24 \
+  --no-png --quiet --output "$work/olw" > /dev/null 2> "$work/olw.err" || { cat "$work/olw.err"; fail "openloop window"; }
+"$py" "$src/tests/python/read_series.py" "$work/olw/openloop_fields.pvd" $nodes 3 moving || fail "openloop window series"
 # forced motion: 2 cycles of 12 steps, every 3 steps (quarter cycles: half cycles would find the
 # pitch back at alpha_0 each time): 9
 "$exe" forced "$src/cases/naca0012_ct5.ini" $small --set motion.cycles=2 --set motion.steps_per_cycle=12 \
