@@ -315,6 +315,7 @@ static const char *phase_name(int ph)
     case AEROSERV_ADAPTIVE_LEARNING: return "learning";
     case AEROSERV_ADAPTIVE_ENGAGED: return "engaged";
     case AEROSERV_ADAPTIVE_OPEN_LOOP: return "open";
+    case AEROSERV_ADAPTIVE_LAW: return "law";
     default: return "hold";
     }
 }
@@ -501,7 +502,7 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
     const aeroserv_adaptive_envelope ec = r->env, eo = op ? op->env : r->env;
     long engaged_at = -1;
     for (long k = 0; k < r->ns; k++)
-        if (r->s[k].phase == AEROSERV_ADAPTIVE_ENGAGED) {
+        if (r->s[k].phase == AEROSERV_ADAPTIVE_ENGAGED || r->s[k].phase == AEROSERV_ADAPTIVE_LAW) {
             engaged_at = k;
             break;
         }

@@ -4,7 +4,10 @@
  * actuator, M 0.85, U 3.0, beta_max 2 deg) on a small O-mesh, dual time stepping:
  * 24 learning samples, engagement, a plunge-velocity impulse at sample 72.
  *
- *   closed_loop [samples [steps_per_sample]]     (defaults 120 and 4)
+ *   closed_loop [samples [steps_per_sample [gain]]]     (defaults 120, 4, none)
+ *
+ * With a gain, the adaptive LQ controller is replaced after the learning period by a law of
+ * this program's own, u = -gain y_filtered (aeroserv_control_law_fn).
  *
  * Prints one line per sample: phase, filtered sensor output, command, flap, pitch. */
 #include <stdio.h>
@@ -15,6 +18,13 @@
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
+
+/* A fixed-gain law: the flap against the filtered sensor (the loop clamps it to beta_max). */
+static aeroserv_status fixed_gain(void *user, const aeroserv_control_input *in, double *command)
+{
+    *command = -*(const double *)user * in->y_filtered;
+    return AEROSERV_OK;
+}
 
 static int check(aeroserv_status st, const char *what, const char *msg)
 {
@@ -27,8 +37,9 @@ int main(int argc, char **argv)
 {
     long samples = argc > 1 ? strtol(argv[1], NULL, 10) : 120;
     long sps = argc > 2 ? strtol(argv[2], NULL, 10) : 4;
+    double gain = argc > 3 ? strtod(argv[3], NULL) : 0.0;
     if (samples < 1 || sps < 1) {
-        fprintf(stderr, "usage: closed_loop [samples [steps_per_sample]]\n");
+        fprintf(stderr, "usage: closed_loop [samples [steps_per_sample [gain]]]\n");
         return 2;
     }
     const double mach = 0.85, x_ea = 0.4, x_hinge = 0.75;
@@ -104,6 +115,10 @@ int main(int argc, char **argv)
     aeroserv_adaptive_params_init(&lp);
     lp.beta_max = 2 * DEG;
     lp.max_samples = samples;
+    if (argc > 3) {
+        lp.control_law = fixed_gain;
+        lp.control_law_user = &gain;
+    }
     aeroserv_closedloop_params cp;
     aeroserv_closedloop_params_init(&cp);
     cp.flow = flow;
@@ -118,7 +133,7 @@ int main(int argc, char **argv)
     if (check(aeroserv_closedloop_create(&cp, &run), "closed loop", err)) goto out;
     const aeroserv_adaptive *loop = aeroserv_closedloop_get_adaptive(run);
 
-    static const char *phases[] = {"learning", "engaged", "open", "hold"};
+    static const char *phases[] = {"learning", "engaged", "open", "hold", "law"};
     printf("sample  phase      y_filtered   command_deg  beta_deg  alpha_deg\n");
     for (long k = 0; k < samples; k++) {
         for (long i = 0; i < sps; i++)

@@ -89,6 +89,10 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   add_test(NAME example.closed_loop COMMAND example_closed_loop 90 4)
   set_tests_properties(example.closed_loop PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "in the last: (not )?suppressed\n.*inner iterations: [0-9]+ over 360 steps, [0-9]+ steps stopped")
+  # the same with a fixed-gain law of the example's own in place of the LQ controller
+  add_test(NAME example.closed_loop_law COMMAND example_closed_loop 40 4 0.5)
+  set_tests_properties(example.closed_loop_law PROPERTIES LABELS example
+    PASS_REGULAR_EXPRESSION "sample  24  law ")
   add_test(NAME example.open_loop_stable COMMAND example_open_loop 1.0 4 24)
   set_tests_properties(example.open_loop_stable PROPERTIES LABELS example
     PASS_REGULAR_EXPRESSION "U 1: decaying, zeta \\+0\\.[0-9]+, .*; stable;")

@@ -112,8 +112,37 @@ typedef enum aeroserv_adaptive_phase {
     AEROSERV_ADAPTIVE_LEARNING = 0,  ///< random excitation (learning period, or engagement not yet possible)
     AEROSERV_ADAPTIVE_ENGAGED = 1,   ///< LQ command from the controller
     AEROSERV_ADAPTIVE_OPEN_LOOP = 2, ///< flap held at 0 (open-loop comparison run)
-    AEROSERV_ADAPTIVE_HOLD = 3       ///< command 0 for one sample after a failed Riccati step
+    AEROSERV_ADAPTIVE_HOLD = 3,      ///< command 0 for one sample after a failed Riccati step
+    AEROSERV_ADAPTIVE_LAW = 4        ///< command from the caller's control law (control_law) @since 0.3
 } aeroserv_adaptive_phase;
+
+/** @brief What a control law sees at a sampling instant (aeroserv_control_law_fn). @since 0.3 */
+typedef struct aeroserv_control_input {
+    size_t struct_size;    ///< sizeof this struct as the library knows it
+    long k;                ///< sample index
+    double t;              ///< flow time since the loop's first step
+    double t_e;            ///< sampling time, flow time
+    double y;              ///< scaled sensor output at the instant (unfiltered)
+    double y_filtered;     ///< the antialiasing filter's output (what the estimator takes)
+    double u_prev;         ///< the previous sample's command, rad
+    double beta_max;       ///< the command limit, rad: the law's command is clamped to it
+    double q[3];           ///< h/b, alpha, beta at the instant (rad; beta 0 with 2 DOF)
+    double qdot[3];        ///< their rates per flow time
+    const double *theta;   ///< the estimator's ARMA coefficients after this sample's update (n_theta)
+    int n_theta;           ///< their number, 4 M
+} aeroserv_control_input;
+
+/**
+ * @brief A control law of the caller's for the sampled-data loop: the flap command u_k from
+ *        what the loop knows at sample k. Called once per sample, after the estimator's
+ *        update; the command is clamped to ±beta_max (the sample's `saturated` flag) and goes
+ *        through the actuator as the LQ command would. The law's own state is the caller's
+ *        (and so is saving it with a checkpoint's application blob).
+ * @param user the control_law_user pointer. @param in the instant. @param[out] command rad.
+ * @return AEROSERV_OK, or a failure that stops the loop (sticky), with the status returned.
+ * @since 0.3
+ */
+typedef aeroserv_status (*aeroserv_control_law_fn)(void *user, const aeroserv_control_input *in, double *command);
 
 /**
  * @brief Parameters of aeroserv_adaptive_create(). Initialise with
@@ -158,6 +187,12 @@ typedef struct aeroserv_adaptive_params {
      *  this struct (a static string, spelt as here), else NULL; the case binding maps it to
      *  a case key (aeroserv_case_key_of). Default NULL. @since 0.3 */
     const char **error_field;
+    /** Optional: a control law in place of the adaptive LQ controller from sample
+     *  learning_samples on (the random learning excitation before it; 0 learning samples
+     *  for the law from the first sample); the estimator still runs and its model is passed
+     *  to the law. Ignored with open_loop. Default NULL (the paper's LQ). @since 0.3 */
+    aeroserv_control_law_fn control_law;
+    void *control_law_user;   ///< its user pointer @since 0.3
 } aeroserv_adaptive_params;
 
 /** @brief What the loop did at one sampling instant. @since 0.1 */

@@ -507,6 +507,38 @@ static aeroserv_status sample(aeroserv_adaptive *a)
     } else if (k < a->p.learning_samples) {
         phase = AEROSERV_ADAPTIVE_LEARNING;
         u = a->p.random_amplitude * rng_uniform(&a->rng);
+    } else if (a->p.control_law) {
+        phase = AEROSERV_ADAPTIVE_LAW;
+        aeroserv_control_input in;
+        memset(&in, 0, sizeof in);
+        in.struct_size = sizeof in;
+        in.k = k;
+        aeroserv_coupled_report rep;
+        aeroserv_coupled_get_report(a->cpl, &rep);
+        in.t = rep.time - a->t0;
+        in.t_e = a->t_e;
+        in.y = a->y_raw;
+        in.y_filtered = a->y_filt;
+        in.u_prev = a->u_prev;
+        in.beta_max = a->p.beta_max;
+        aeroserv_coupled_get_state(a->cpl, in.q, in.qdot);
+        if (!a->servo) aeroserv_actuator_get_state(a->act, &in.q[2], &in.qdot[2], NULL);
+        in.theta = a->theta;
+        in.n_theta = a->n_theta;
+        double v = 0;
+        st = a->p.control_law(a->p.control_law_user, &in, &v);
+        if (st != AEROSERV_OK) {
+            char why[96];
+            snprintf(why, sizeof why, "sample %ld: returned %s", k, aeroserv_strerror(st));
+            return fail_step(a, st, "control law: ", why);
+        }
+        if (!isfinite(v)) {
+            char why[96];
+            snprintf(why, sizeof why, "sample %ld: command %g not finite", k, v);
+            return fail_step(a, AEROSERV_ERR_NONPHYSICAL, "control law: ", why);
+        }
+        sat = fabs(v) > a->p.beta_max;
+        u = sat ? copysign(a->p.beta_max, v) : v;
     } else {
         if (!aeroserv_controller_is_engaged(a->ctl)) {
             st = aeroserv_controller_engage(a->ctl, a->theta);
@@ -702,14 +734,14 @@ enum {
 
 /* The configuration a checkpoint must have been written with (max_samples, the record
  * capacity, may differ). */
-enum { ADP_NCFG = 25 };
+enum { ADP_NCFG = 26 };
 static const char CFG_NAME[ADP_NCFG][20] = {
     "omega_alpha", "dt", "t_e", "steps_per_sample", "cutoff", "sensor_x", "filter_order",
     "n_modes", "lambda", "p0", "r_u", "beta_max", "rate_max", "tau",
     "learning_samples", "random_amplitude", "seed", "disturbance_sample", "disturbance", "disturbance_size",
-    "open_loop", "filter_model", "filter_rate", "sensor", "servo"};
+    "open_loop", "filter_model", "filter_rate", "sensor", "servo", "control_law"};
 /* 1: an integer, 2: unsigned, 0: a double */
-static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1, 1, 1};
+static const unsigned char CFG_KIND[ADP_NCFG] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 1, 0, 2, 1, 1, 0, 1, 1, 1, 1, 1, 1};
 static const char PART_NAME[ADP_PARTS][12] = {"filter", "estimator", "controller", "actuator"};
 
 
@@ -749,6 +781,7 @@ static void config_values(const aeroserv_adaptive *a, uint64_t v[ADP_NCFG])
     v[22] = of_int(a->rate);
     v[23] = of_int((long long)p->sensor);
     v[24] = of_int(a->servo);
+    v[25] = of_int(p->control_law != NULL); /* a law of the caller's, or the LQ controller */
 }
 
 static void part_lengths(const aeroserv_adaptive *a, size_t len[ADP_PARTS])
@@ -1031,7 +1064,7 @@ static aeroserv_status check_blob(void *user, const unsigned char *b, size_t n, 
         const long long phase = ri(&q);
         q.p += 8;
         const long long nt = ri(&q);
-        if (kk != (long long)k || phase < AEROSERV_ADAPTIVE_LEARNING || phase > AEROSERV_ADAPTIVE_HOLD ||
+        if (kk != (long long)k || phase < AEROSERV_ADAPTIVE_LEARNING || phase > AEROSERV_ADAPTIVE_LAW ||
             nt != a->n_theta)
             BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state: sample record %llu malformed", path,
                 (unsigned long long)k);

@@ -613,6 +613,116 @@ static void test_servo_stiff_limit(void **state)
     assert_true(ratio > 1.7 && ratio < 2.3);
 }
 
+/* A control law of the caller's: u = -gain y_filtered; counts its calls, fails on request. */
+typedef struct p_law {
+    double gain;
+    long calls, fail_at;
+    int nan_at;
+    double last_y[64];
+    int n_theta;
+} p_law;
+
+static aeroserv_status p_law_fn(void *user, const aeroserv_control_input *in, double *command)
+{
+    p_law *l = user;
+    assert_true(in->struct_size == sizeof *in && in->theta != NULL && in->t_e > 0 && in->beta_max > 0);
+    l->n_theta = in->n_theta;
+    if (in->k == l->fail_at) return AEROSERV_ERR_NOT_CONVERGED;
+    if (in->k < 64) l->last_y[in->k] = in->y_filtered;
+    l->calls++;
+    *command = in->k == l->nan_at ? NAN : -l->gain * in->y_filtered;
+    return AEROSERV_OK;
+}
+
+/* The pluggable control law: from the end of the learning period its command (clamped to
+ * beta_max) is the loop's, the estimator still runs; its failure and a non-finite command
+ * stop the loop; a checkpoint of an LQ loop is refused by a loop with a law. */
+static void test_control_law(void **state)
+{
+    (void)state;
+    enum { LAW_SPS = 4, LAW_NS = 20, LAW_LEARN = 4 };
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    rig r;
+    rig_make(&r, 0, 2, LAW_SPS);
+    p_law law = {.gain = 0.5, .fail_at = -1, .nan_at = -1};
+    aeroserv_adaptive_params p;
+    base_params(&p, &r, err, sizeof err);
+    p.learning_samples = LAW_LEARN;
+    p.disturbance_sample = 8;
+    p.max_samples = LAW_NS;
+    p.control_law = p_law_fn;
+    p.control_law_user = &law;
+    aeroserv_adaptive *a = NULL;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_OK);
+    for (int i = 0; i < LAW_NS * LAW_SPS; i++) assert_int_equal(aeroserv_adaptive_step(a), AEROSERV_OK);
+    assert_int_equal(law.calls, LAW_NS - LAW_LEARN);
+    assert_int_equal(law.n_theta, 4 * p.n_modes);
+    int saturated = 0;
+    for (long k = 0; k < LAW_NS; k++) {
+        aeroserv_adaptive_sample s;
+        assert_int_equal(aeroserv_adaptive_get_sample(a, k, &s), AEROSERV_OK);
+        if (k < LAW_LEARN) {
+            assert_int_equal(s.phase, AEROSERV_ADAPTIVE_LEARNING);
+            continue;
+        }
+        assert_int_equal(s.phase, AEROSERV_ADAPTIVE_LAW);
+        assert_true(s.y_filtered == law.last_y[k]);
+        const double want = -law.gain * s.y_filtered, bm = p.beta_max;
+        const double clamped = fabs(want) > bm ? copysign(bm, want) : want;
+        assert_true(s.command == clamped);
+        assert_int_equal(s.saturated, fabs(want) > bm);
+        saturated += s.saturated;
+        assert_true(s.gain_norm == 0); /* no LQ gain */
+    }
+    print_message("control law u = -0.5 y: %ld calls, %d of %d commands clamped\n", law.calls, saturated, LAW_NS - LAW_LEARN);
+    assert_true(law.calls > 0);
+    /* a checkpoint of a loop with a law is refused by an LQ loop and the other way round */
+    tmpdir dir;
+    dir_make(&dir);
+    char ck[128];
+    dir_file(&dir, "law.ckpt", ck, sizeof ck);
+    assert_int_equal(aeroserv_adaptive_checkpoint_write(a, ck, NULL, 0), AEROSERV_OK);
+    aeroserv_adaptive_destroy(a);
+    rig_free(&r);
+    rig t;
+    rig_make(&t, 0, 2, LAW_SPS);
+    base_params(&p, &t, err, sizeof err);
+    p.learning_samples = LAW_LEARN;
+    p.disturbance_sample = 8;
+    p.max_samples = LAW_NS;
+    a = NULL;
+    assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_OK);
+    assert_int_equal(aeroserv_adaptive_checkpoint_read(a, ck, NULL, 0, NULL), AEROSERV_ERR_PARSE);
+    assert_non_null(strstr(aeroserv_adaptive_last_error(a), "control_law = 1 there, 0 in this loop"));
+    aeroserv_adaptive_destroy(a);
+    rig_free(&t);
+    remove(ck);
+    rmdir(dir.path);
+    /* the law fails at sample 6: the loop stops there with its status; then a NaN command */
+    for (int variant = 0; variant < 2; variant++) {
+        rig v;
+        rig_make(&v, 0, 2, LAW_SPS);
+        p_law l2 = {.gain = 0.5, .fail_at = variant == 0 ? 6 : -1, .nan_at = variant == 1 ? 6 : -1};
+        base_params(&p, &v, err, sizeof err);
+        p.learning_samples = LAW_LEARN;
+        p.max_samples = LAW_NS;
+        p.control_law = p_law_fn;
+        p.control_law_user = &l2;
+        a = NULL;
+        assert_int_equal(aeroserv_adaptive_create(&p, &a), AEROSERV_OK);
+        aeroserv_status st = AEROSERV_OK;
+        int i = 0;
+        for (; i < LAW_NS * LAW_SPS && st == AEROSERV_OK; i++) st = aeroserv_adaptive_step(a);
+        assert_int_equal(st, variant == 0 ? AEROSERV_ERR_NOT_CONVERGED : AEROSERV_ERR_NONPHYSICAL);
+        assert_int_equal(i, 6 * LAW_SPS + 1); /* the step that took sample 6 */
+        assert_non_null(strstr(aeroserv_adaptive_last_error(a), variant == 0 ? "control law: sample 6: returned"
+                                                                                : "control law: sample 6: command nan"));
+        assert_int_equal(aeroserv_adaptive_step(a), st); /* sticky */
+        aeroserv_adaptive_destroy(a);
+        rig_free(&v);
+    }
+}
+
 /* Read `path` into a fresh loop of parameters p on rig r and expect `want` with `text` in the
  * message; the loop and its coupled system must be left as they were. */
 static void expect_refusal(rig *r, const aeroserv_adaptive_params *p, const char *path, aeroserv_status want,
@@ -787,6 +897,7 @@ int main(void)
         cmocka_unit_test(test_checkpoint_restart),
         cmocka_unit_test(test_checkpoint_restart_servo),
         cmocka_unit_test(test_servo_stiff_limit),
+        cmocka_unit_test(test_control_law),
         cmocka_unit_test(test_checkpoint_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
