@@ -1040,17 +1040,16 @@ int cmd_closedloop(const app_options *o)
     progress_init(&prog, rank == 0 && progress_wanted(c, o->quiet));
     g.quiet = o->quiet || rank > 0;
     g.nps = app_int(c, "control", "steps_per_sample");
-    if (g.nps == 0 && g.dual) g.nps = 8;
+    if (g.dual) /* dual time needs no stable step to choose */
+        aeroserv_closedloop_choose_steps(AEROSERV_COUPLED_DUAL, g.nps, g.te, 0.0, &g.nps);
     /* the steady start now, unless a restart needs it neither for the time step nor
      * (perhaps) for the open loop */
     if ((!restart[0] || g.nps == 0) && steady_start(c, &g) != 0) goto out;
-    if (g.nps == 0) {
-        double q = ceil(g.te / g.dt_stable);
-        if (!(q <= 1e8)) {
-            app_error("stable time step %g: %g steps per sampling time %g", g.dt_stable, q, g.te);
-            goto out;
-        }
-        g.nps = q < 1 ? 1 : (long)q;
+    /* the library's rule (the runs take the same) */
+    if (aeroserv_closedloop_choose_steps(g.dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT, g.nps, g.te,
+                                         g.dt_stable, &g.nps) != AEROSERV_OK) {
+        app_error("stable time step %g: %g steps per sampling time %g", g.dt_stable, ceil(g.te / g.dt_stable), g.te);
+        goto out;
     }
     if (g.samples > 100000000L / g.nps) {
         app_error("%ld samples of %ld steps: too many steps (at most 100000000)", g.samples, g.nps);

@@ -90,6 +90,21 @@ typedef int (*aeroserv_closedloop_step_fn)(void *user, const aeroserv_closedloop
 AEROSERV_API void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p);
 
 /**
+ * @brief The flow steps per sampling time that aeroserv_closedloop_create() takes: @p
+ *        steps_per_sample when > 0; else 8 in dual time, and with the explicit scheme the
+ *        fewest whose step T_e/n is within @p dt_stable (read only then). Whether an explicit
+ *        step is stable is not judged here (create refuses it).
+ * @param[in] scheme AEROSERV_COUPLED_DUAL or AEROSERV_COUPLED_EXPLICIT.
+ * @param[in] steps_per_sample >= 0. @param[in] t_e sampling time, flow time, > 0.
+ * @param[in] dt_stable the flow's stable explicit step (aeroserv_flow_get_stable_dt()).
+ * @param[out] nps the steps per sample.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, steps_per_sample < 0, t_e not > 0);
+ *         AEROSERV_ERR_OUT_OF_RANGE (more than 1e8 steps per sample). @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_choose_steps(int scheme, long steps_per_sample, double t_e,
+                                                              double dt_stable, long *nps);
+
+/**
  * @brief Create the run: choose the flow step, couple the handles, create the loop.
  * @param[in] p parameters. @param[out] out new run, NULL on failure.
  * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (a missing handle or adaptive);

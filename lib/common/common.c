@@ -166,7 +166,7 @@ aeroserv_status aeroserv__read_file(aeroserv__err *e, const char *path, char **b
     return AEROSERV_OK;
 }
 
-static char *dup_str(const char *s)
+char *aeroserv__strdup(const char *s)
 {
     size_t n = strlen(s) + 1;
     char *d = malloc(n);
@@ -177,7 +177,7 @@ static char *dup_str(const char *s)
 aeroserv_status aeroserv__outfile_open(aeroserv__err *e, aeroserv__outfile *o, const char *path)
 {
     o->f = NULL;
-    o->path = dup_str(path);
+    o->path = aeroserv__strdup(path);
     size_t n = strlen(path) + 48;
     o->tmp = malloc(n);
     if (!o->path || !o->tmp) {

@@ -81,6 +81,9 @@ void *aeroserv__malloc_array(size_t n, size_t size);
 void *aeroserv__calloc_array(size_t n, size_t size);
 void *aeroserv__realloc_array(void *p, size_t n, size_t size);
 
+/* A malloc'd copy of s (NULL when out of memory). */
+char *aeroserv__strdup(const char *s);
+
 /* Whole file into a NUL-terminated buffer (caller frees). */
 aeroserv_status aeroserv__read_file(aeroserv__err *e, const char *path, char **buf, size_t *len);
 

@@ -983,21 +983,15 @@ static aeroserv_status check_blob(void *user, const unsigned char *b, size_t n, 
         BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state version %u is newer than this library's (%d)", path, version,
             AEROSERV_ADAPTIVE_CHECKPOINT_VERSION);
     if (version < 1) BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state version %u is invalid", path, version);
-    if (version == 1)
-        BAD(AEROSERV_ERR_PARSE,
-            "%s: adaptive-loop state version 1: written by a loop whose filter ran at the flow step (before "
-            "libaeroserv 0.2); it cannot be continued: start the run afresh",
-            path);
-    if (version == 2)
-        BAD(AEROSERV_ERR_PARSE,
-            "%s: adaptive-loop state version 2: its records carry no hinge moment and flap rate (before "
-            "libaeroserv 0.3); it cannot be continued: start the run afresh",
-            path);
-    if (version == 3)
-        BAD(AEROSERV_ERR_PARSE,
-            "%s: adaptive-loop state version 3: its records carry no actuator output and torque (before the servo "
-            "actuator of libaeroserv 0.3); it cannot be continued: start the run afresh",
-            path);
+    /* earlier versions, each with what it lacks */
+    static const char *const OLD[AEROSERV_ADAPTIVE_CHECKPOINT_VERSION] = {
+        NULL,
+        "written by a loop whose filter ran at the flow step (before libaeroserv 0.2)",
+        "its records carry no hinge moment and flap rate (before libaeroserv 0.3)",
+        "its records carry no actuator output and torque (before the servo actuator of libaeroserv 0.3)"};
+    if (version < AEROSERV_ADAPTIVE_CHECKPOINT_VERSION && OLD[version])
+        BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state version %u: %s; it cannot be continued: start the run afresh",
+            path, version, OLD[version]);
     if (get_u32(b + AH_NCFG) != ADP_NCFG)
         BAD(AEROSERV_ERR_PARSE, "%s: adaptive-loop state holds %u configuration values, %d expected", path,
             (unsigned)get_u32(b + AH_NCFG), ADP_NCFG);

@@ -28,8 +28,9 @@ struct aeroserv_closedloop {
     aeroserv_adaptive *ad;
     long nps, total, restart_step;
     double dt, dt_stable;
-    long inner_total, unconverged, unconverged0;
-    const char *ck_path; /* borrowed from the params: documented to outlive the run */
+    long inner_total;
+    long unconverged0;   /* steps at the inner cap before a restart (the coupled system counts the rest) */
+    char *ck_path;       /* a copy of the params' checkpoint_path (NULL: none) */
     long ck_every;
 };
 
@@ -46,11 +47,28 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     p->dual_passes = 1;
 }
 
+aeroserv_status aeroserv_closedloop_choose_steps(int scheme, long steps_per_sample, double t_e, double dt_stable,
+                                                 long *nps)
+{
+    if (!nps || steps_per_sample < 0 || !(isfinite(t_e) && t_e > 0)) return AEROSERV_ERR_INVALID_ARG;
+    *nps = steps_per_sample;
+    if (*nps > 0) return AEROSERV_OK;
+    if (scheme == AEROSERV_COUPLED_DUAL) {
+        *nps = 8;
+        return AEROSERV_OK;
+    }
+    const double q = ceil(t_e / dt_stable);
+    if (!(q <= (double)MAX_STEPS)) return AEROSERV_ERR_OUT_OF_RANGE;
+    *nps = q < 1 ? 1 : (long)q;
+    return AEROSERV_OK;
+}
+
 void aeroserv_closedloop_destroy(aeroserv_closedloop *r)
 {
     if (!r) return;
     aeroserv_adaptive_destroy(r->ad);
     aeroserv_coupled_destroy(r->cpl);
+    free(r->ck_path);
     free(r);
 }
 
@@ -97,14 +115,10 @@ aeroserv_status aeroserv_closedloop_create(const aeroserv_closedloop_params *p, 
         st = aeroserv__fail(&e, st, "closedloop: stable time step: %s", aeroserv_flow_last_error(p->flow));
         goto fail;
     }
-    long nps = p->steps_per_sample;
-    if (nps == 0 && dual) nps = 8;
-    if (nps == 0) {
-        const double q = ceil(te / r->dt_stable);
-        if (!(q <= (double)MAX_STEPS))
-            REFUSE("steps_per_sample", "stable time step %g: %g steps per sampling time %g", r->dt_stable, q, te);
-        nps = q < 1 ? 1 : (long)q;
-    }
+    long nps = 0;
+    if (aeroserv_closedloop_choose_steps(p->scheme, p->steps_per_sample, te, r->dt_stable, &nps) != AEROSERV_OK)
+        REFUSE("steps_per_sample", "stable time step %g: %g steps per sampling time %g", r->dt_stable,
+               ceil(te / r->dt_stable), te);
     r->nps = nps;
     r->dt = te / (double)nps;
     if (!dual && r->dt > r->dt_stable * (1.0 + 1e-9))
@@ -145,7 +159,10 @@ aeroserv_status aeroserv_closedloop_create(const aeroserv_closedloop_params *p, 
         st = aeroserv__fail_field(&e, st, field, "%s", err[0] ? err : aeroserv_strerror(st));
         goto fail;
     }
-    r->ck_path = p->checkpoint_path;
+    if (p->checkpoint_path && !(r->ck_path = aeroserv__strdup(p->checkpoint_path))) {
+        st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "closedloop: out of memory");
+        goto fail;
+    }
     r->ck_every = p->checkpoint_path ? p->checkpoint_every : 0;
     r->err = e;
     *out = r;
@@ -159,11 +176,17 @@ fail:
 
 #undef REFUSE
 
+/* Steps of the whole run (with those before a restart) that stopped at the inner cap. */
+static long unconverged_of(const aeroserv_closedloop *r)
+{
+    return r->unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
+}
+
 static void blob_put(const aeroserv_closedloop *r, unsigned char *b)
 {
     memcpy(b, CL_MAGIC, sizeof CL_MAGIC);
     put_u64(b + 8, (uint64_t)r->inner_total);
-    put_u64(b + 16, (uint64_t)r->unconverged);
+    put_u64(b + 16, (uint64_t)unconverged_of(r));
 }
 
 aeroserv_status aeroserv_closedloop_checkpoint_write(aeroserv_closedloop *r, const char *path)
@@ -200,7 +223,7 @@ aeroserv_status aeroserv_closedloop_checkpoint_read(aeroserv_closedloop *r, cons
                               "missing); this run's loop now holds its state: destroy the run",
                               path);
     r->inner_total = (long)v;
-    r->unconverged = r->unconverged0 = (long)u;
+    r->unconverged0 = (long)u;
     r->restart_step = aeroserv_adaptive_get_step_count(r->ad);
     aeroserv__err_clear(&r->err);
     return AEROSERV_OK;
@@ -216,7 +239,6 @@ aeroserv_status aeroserv_closedloop_step(aeroserv_closedloop *r)
     aeroserv_coupled_report rep;
     aeroserv_coupled_get_report(r->cpl, &rep);
     r->inner_total += rep.inner;
-    r->unconverged = r->unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
     if (r->ck_every > 0 && ((i + 1) % r->ck_every == 0 || i + 1 == r->total)) {
         st = aeroserv_closedloop_checkpoint_write(r, r->ck_path);
         if (st != AEROSERV_OK)
@@ -249,7 +271,7 @@ aeroserv_status aeroserv_closedloop_get_result(const aeroserv_closedloop *r, aer
     x.total_steps = r->total;
     x.restart_step = r->restart_step;
     x.inner_total = r->inner_total;
-    x.unconverged = r->unconverged;
+    x.unconverged = unconverged_of(r);
     x.spring_unconverged = aeroserv_coupled_get_spring_unconverged(r->cpl);
     x.envelope.struct_size = sizeof x.envelope;
     aeroserv_adaptive_get_envelope(r->ad, &x.envelope);

@@ -9,7 +9,10 @@
 
 struct aeroserv_vtu_series {
     aeroserv__err err;
-    char *dir, *name;
+    char *name;    /* the files' stem */
+    char *pvd;     /* DIR/NAME.pvd */
+    char *vtu;     /* DIR/NAME_NNNNNN.vtu, rewritten for each snapshot */
+    size_t vtu_size;
     double *times;
     long n, cap;
 };
@@ -17,8 +20,9 @@ struct aeroserv_vtu_series {
 void aeroserv_vtu_series_destroy(aeroserv_vtu_series *s)
 {
     if (!s) return;
-    free(s->dir);
     free(s->name);
+    free(s->pvd);
+    free(s->vtu);
     free(s->times);
     free(s);
 }
@@ -26,14 +30,6 @@ void aeroserv_vtu_series_destroy(aeroserv_vtu_series *s)
 const char *aeroserv_vtu_series_last_error(const aeroserv_vtu_series *s) { return s ? s->err.text : ""; }
 
 long aeroserv_vtu_series_get_count(const aeroserv_vtu_series *s) { return s ? s->n : 0; }
-
-static char *dup_str(const char *t)
-{
-    size_t n = strlen(t) + 1;
-    char *d = malloc(n);
-    if (d) memcpy(d, t, n);
-    return d;
-}
 
 aeroserv_status aeroserv_vtu_series_create(const char *dir, const char *name, aeroserv_vtu_series **out,
                                            char *error_text, size_t error_text_size)
@@ -49,11 +45,14 @@ aeroserv_status aeroserv_vtu_series_create(const char *dir, const char *name, ae
         goto fail;
     }
     aeroserv_vtu_series *s = calloc(1, sizeof *s);
-    if (!s || !(s->dir = dup_str(dir)) || !(s->name = dup_str(name))) {
+    const size_t n = strlen(dir) + strlen(name) + 32; /* "/", "_", 20 digits, ".vtu" or ".pvd" */
+    if (!s || !(s->name = aeroserv__strdup(name)) || !(s->pvd = malloc(n)) || !(s->vtu = malloc(n))) {
         aeroserv_vtu_series_destroy(s);
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "vtu series: out of memory");
         goto fail;
     }
+    snprintf(s->pvd, n, "%s/%s.pvd", dir, name);
+    s->vtu_size = n;
     s->err = e;
     *out = s;
     return AEROSERV_OK;
@@ -62,36 +61,18 @@ fail:
     return st;
 }
 
-/* DIR/NAME_%06ld.vtu, or DIR/NAME.pvd for k < 0 (malloc'd). */
-static char *path_of(const aeroserv_vtu_series *s, long k)
-{
-    const size_t n = strlen(s->dir) + strlen(s->name) + 32;
-    char *p = malloc(n);
-    if (!p) return NULL;
-    if (k < 0)
-        snprintf(p, n, "%s/%s.pvd", s->dir, s->name);
-    else
-        snprintf(p, n, "%s/%s_%06ld.vtu", s->dir, s->name, k);
-    return p;
-}
-
 static aeroserv_status write_pvd(aeroserv_vtu_series *s)
 {
-    char *path = path_of(s, -1);
-    if (!path) return aeroserv__fail(&s->err, AEROSERV_ERR_NO_MEMORY, "vtu series: out of memory");
     aeroserv__outfile o;
-    aeroserv_status st = aeroserv__outfile_open(&s->err, &o, path);
-    if (st == AEROSERV_OK) {
-        fprintf(o.f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                     "  <Collection>\n");
-        for (long k = 0; k < s->n; k++)
-            fprintf(o.f, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s_%06ld.vtu\"/>\n", s->times[k],
-                    s->name, k);
-        fprintf(o.f, "  </Collection>\n</VTKFile>\n");
-        st = aeroserv__outfile_commit(&s->err, &o);
-    }
-    free(path);
-    return st;
+    aeroserv_status st = aeroserv__outfile_open(&s->err, &o, s->pvd);
+    if (st != AEROSERV_OK) return st;
+    fprintf(o.f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                 "  <Collection>\n");
+    for (long k = 0; k < s->n; k++)
+        fprintf(o.f, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s_%06ld.vtu\"/>\n", s->times[k],
+                s->name, k);
+    fprintf(o.f, "  </Collection>\n</VTKFile>\n");
+    return aeroserv__outfile_commit(&s->err, &o);
 }
 
 aeroserv_status aeroserv_vtu_series_add(aeroserv_vtu_series *s, aeroserv_flow *flow, double time)
@@ -108,15 +89,10 @@ aeroserv_status aeroserv_vtu_series_add(aeroserv_vtu_series *s, aeroserv_flow *f
         s->times = t;
         s->cap = cap;
     }
-    char *path = path_of(s, s->n);
-    if (!path) return aeroserv__fail(&s->err, AEROSERV_ERR_NO_MEMORY, "vtu series: out of memory");
-    aeroserv_status st = aeroserv_flow_write_vtu(flow, path);
-    if (st != AEROSERV_OK) {
-        aeroserv__fail(&s->err, st, "vtu series: %s", aeroserv_flow_last_error(flow));
-        free(path);
-        return st;
-    }
-    free(path);
+    /* the directory part is the pvd's: DIR/NAME.pvd less its ".pvd" */
+    snprintf(s->vtu, s->vtu_size, "%.*s_%06ld.vtu", (int)(strlen(s->pvd) - 4), s->pvd, s->n);
+    aeroserv_status st = aeroserv_flow_write_vtu(flow, s->vtu);
+    if (st != AEROSERV_OK) return aeroserv__fail(&s->err, st, "vtu series: %s", aeroserv_flow_last_error(flow));
     s->times[s->n++] = time;
     st = write_pvd(s);
     if (st != AEROSERV_OK) s->n--; /* the snapshot is on disk; the collection names the earlier ones */

@@ -813,21 +813,17 @@ static void test_checkpoint_refused(void **state)
     reseal(b, n);
     spit(bad, b, n);
     expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "adaptive-loop state version 5 is newer than this library's (4)");
-    /* version 1: the filter ran at the flow step then; such a run cannot be continued */
-    b[at + 16] = 1;
-    reseal(b, n);
-    spit(bad, b, n);
-    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 1: written by a loop whose filter ran at the flow step");
-    /* version 2: its records have no hinge moment and flap rate */
-    b[at + 16] = 2;
-    reseal(b, n);
-    spit(bad, b, n);
-    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 2: its records carry no hinge moment and flap rate");
-    /* version 3: no actuator output and torque in its records */
-    b[at + 16] = 3;
-    reseal(b, n);
-    spit(bad, b, n);
-    expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, "version 3: its records carry no actuator output and torque");
+    /* versions 1 (the filter ran at the flow step), 2 (no hinge moment and flap rate in the
+     * records) and 3 (no actuator output and torque): such runs cannot be continued */
+    static const char *const old[3] = {"version 1: written by a loop whose filter ran at the flow step",
+                                       "version 2: its records carry no hinge moment and flap rate",
+                                       "version 3: its records carry no actuator output and torque"};
+    for (int v = 1; v <= 3; v++) {
+        b[at + 16] = (unsigned char)v;
+        reseal(b, n);
+        spit(bad, b, n);
+        expect_refusal(&t, &p, bad, AEROSERV_ERR_PARSE, old[v - 1]);
+    }
     b[at + 16] = 4;
     /* a malformed state: a record count that does not fit the steps */
     b[at + 40] = 7;

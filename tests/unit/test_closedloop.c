@@ -74,6 +74,12 @@ static void test_step_choice_and_refusals(void **state)
     assert_int_equal(res.restart_step, -1);
     aeroserv_closedloop_destroy(cl);
     cl = NULL;
+    long n = 0; /* the rule on its own, as the program uses it */
+    assert_int_equal(aeroserv_closedloop_choose_steps(AEROSERV_COUPLED_DUAL, 0, te, 0.0, &n), AEROSERV_OK);
+    assert_int_equal(n, 8);
+    assert_int_equal(aeroserv_closedloop_choose_steps(AEROSERV_COUPLED_EXPLICIT, 0, te, te / 10.5, &n), AEROSERV_OK);
+    assert_int_equal(n, 11);
+    assert_int_equal(aeroserv_closedloop_choose_steps(AEROSERV_COUPLED_DUAL, -1, te, 0.0, &n), AEROSERV_ERR_INVALID_ARG);
     /* explicit: 0 steps per sample is the fewest within the stable step; 4 is refused */
     p.scheme = AEROSERV_COUPLED_EXPLICIT;
     assert_int_equal(aeroserv_closedloop_create(&p, &cl), AEROSERV_OK);
