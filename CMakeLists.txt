@@ -19,6 +19,7 @@ option(AEROSERV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(AEROSERV_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(AEROSERV_WITH_OPENMP "Use OpenMP inside a run when found" ON)
 option(AEROSERV_WERROR "Treat warnings as errors" ON)
+option(AEROSERV_PYTHON "Build and install the Python package aeroserv (cffi; needs no Python to build)" ON)
 option(AEROSERV_WITH_MPI "aeroserv flutter over MPI ranks when MPI is found (the program only, never the library)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -199,6 +200,9 @@ if(AEROSERV_DOXYGEN)
   install(DIRECTORY ${AEROSERV_DOCS_OUT}/html/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/api OPTIONAL)
 endif()
 
+if(AEROSERV_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(bench)
 add_subdirectory(validation)
 

@@ -995,12 +995,18 @@ int cmd_closedloop(const app_options *o)
     g.mach = app_real(c, "flow", "mach");
     read_structure(c, &g);
     read_control(c, &g);
-    g.dual = strcmp(app_string(c, "control", "scheme"), "dual") == 0;
-    g.max_inner = (int)app_int(c, "control", "dual_max_inner");
-    g.orders = app_real(c, "control", "dual_orders");
-    g.dual_scheme = app_dual_scheme(c, "control");
-    g.dual_cfl = app_real(c, "control", "dual_cfl");
-    g.dual_passes = (int)app_int(c, "control", "dual_passes");
+    long steps_per_sample = 0;
+    {
+        aeroserv_closedloop_params clp; /* the library's binding of [control] */
+        aeroserv_case_get_closedloop_params(c, &clp);
+        steps_per_sample = clp.steps_per_sample;
+        g.dual = clp.scheme == AEROSERV_COUPLED_DUAL;
+        g.max_inner = clp.dual_max_inner;
+        g.orders = clp.dual_orders;
+        g.dual_scheme = clp.dual_scheme;
+        g.dual_cfl = clp.dual_cfl;
+        g.dual_passes = clp.dual_passes;
+    }
     aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
     {
         const char *file = NULL;
@@ -1039,7 +1045,7 @@ int cmd_closedloop(const app_options *o)
     g.n = g.nc.n_nodes;
     progress_init(&prog, rank == 0 && progress_wanted(c, o->quiet));
     g.quiet = o->quiet || rank > 0;
-    g.nps = app_int(c, "control", "steps_per_sample");
+    g.nps = steps_per_sample;
     if (g.dual) /* dual time needs no stable step to choose */
         aeroserv_closedloop_choose_steps(AEROSERV_COUPLED_DUAL, g.nps, g.te, 0.0, &g.nps);
     /* the steady start now, unless a restart needs it neither for the time step nor

@@ -27,6 +27,7 @@ static void report_at(const aeroserv_case *c, const char *section, const char *k
 int ol_config_read(const aeroserv_case *c, ol_config *cfg)
 {
     memset(cfg, 0, sizeof *cfg);
+    cfg->c = c;
     aeroserv_structure_params *sp = &cfg->sp;
     aeroserv_case_get_structure_params(c, sp);
     cfg->x_ea = 0.5 * (1.0 + sp->a);
@@ -129,21 +130,12 @@ int ol_run_exec(ol_run *r)
     r->unstable = 0;
     r->kind = AEROSERV_RESPONSE_UNKNOWN;
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
-    aeroserv_openloop_params op;
-    aeroserv_openloop_params_init(&op);
+    aeroserv_openloop_params op; /* [openloop], the velocities by this run's omega_alpha */
+    aeroserv_case_get_openloop_params(cfg->c, r->st, &op);
     op.flow = r->flow;
     op.structure = r->st;
     op.deformer = r->def;
-    op.scheme = cfg->dual ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
-    op.steps_per_period = cfg->steps_per_period;
     op.periods = r->periods;
-    op.dual_max_inner = cfg->max_inner;
-    op.dual_orders = cfg->orders;
-    op.dual_scheme = cfg->dual_scheme;
-    op.dual_cfl = cfg->dual_cfl;
-    memcpy(op.q0, cfg->q0, sizeof op.q0);
-    /* the case's velocities per unit omega_alpha t, the library's per flow time */
-    for (int i = 0; i < 3; i++) op.qdot0[i] = cfg->qd0_scaled[i] * aeroserv_structure_get_omega_alpha(op.structure);
     op.error_text = err;
     op.error_text_size = sizeof err;
     aeroserv_openloop *ol = NULL;

@@ -9,6 +9,7 @@
 
 /* What [structure] and [openloop] say, read and checked once. */
 typedef struct ol_config {
+    const aeroserv_case *c;       /* the case (outlives the runs): the library binds each run's [openloop] */
     aeroserv_structure_params sp; /* [structure]; mach and u_reduced set per run */
     double x_ea, x_hinge;         /* elastic axis (1 + a)/2 and hinge (1 + c_beta)/2, chords */
     int dual;                     /* [openloop] scheme = dual */

@@ -103,6 +103,22 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
              ${CMAKE_CURRENT_BINARY_DIR}/app_${_name} ${PROJECT_SOURCE_DIR} ${AEROSERV_SHARED_DATA})
     set_tests_properties(app.${_name} PROPERTIES LABELS app)
   endforeach()
+  # The Python package (python/, docs/python.md) under Debian's interpreter, which has
+  # python3-cffi, python3-numpy, python3-pytest and python3-matplotlib (scripts/install-deps)
+  if(AEROSERV_PYTHON)
+    set(AEROSERV_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Python with cffi, NumPy and pytest for the tests")
+    set(_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "AEROSERV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+        "AEROSERV_BINARY_DIR=${PROJECT_BINARY_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+    add_test(NAME python.pytest COMMAND ${AEROSERV_PYTHON3} -m pytest -q -p no:cacheprovider
+             ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    add_test(NAME example.python_compare_controllers
+             COMMAND ${AEROSERV_PYTHON3} ${PROJECT_SOURCE_DIR}/examples/python/compare_controllers.py --quick
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/python_compare_controllers)
+    set_tests_properties(python.pytest example.python_compare_controllers PROPERTIES LABELS python
+      ENVIRONMENT "${_py_env}" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(example.python_compare_controllers PROPERTIES
+      PASS_REGULAR_EXPRESSION "adaptive LQ: .*\nfixed gain: .*\nplot: ")
+  endif()
 endif()
 
 # Fuzz targets: tests/fuzz/fuzz_<parser>.c with a corpus in tests/fuzz/corpus/<parser>/.

@@ -9,12 +9,14 @@
 #include "aeroserv/actuator.h"
 #include "aeroserv/adaptive.h"
 #include "aeroserv/case_bind.h"
+#include "aeroserv/closedloop.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/flow.h"
 #include "aeroserv/forced.h"
 #include "aeroserv/geometry.h"
 #include "aeroserv/mesh.h"
 #include "aeroserv/linflutter.h"
+#include "aeroserv/openloop.h"
 #include "aeroserv/structure.h"
 
 #define PI 3.14159265358979323846
@@ -42,6 +44,30 @@ static int is(const aeroserv_case *c, const char *s, const char *k, const char *
     aeroserv_case_get_string(c, s, k, &v);
     return strcmp(v, choice) == 0;
 }
+
+/* The time scheme and the dual-time inner settings of a run's section ([openloop],
+ * [motion], [control]: the same keys in each). */
+typedef struct inner_keys {
+    int scheme, max_inner, dual_scheme;
+    double orders, cfl;
+} inner_keys;
+
+static inner_keys read_inner(const aeroserv_case *c, const char *s)
+{
+    inner_keys k;
+    k.scheme = is(c, s, "scheme", "dual") ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
+    k.max_inner = (int)I(c, s, "dual_max_inner");
+    k.orders = R(c, s, "dual_orders");
+    k.dual_scheme = is(c, s, "dual_scheme", "newton") ? AEROSERV_STEADY_NEWTON : AEROSERV_STEADY_LUSGS;
+    k.cfl = R(c, s, "dual_cfl");
+    return k;
+}
+
+/* The inner settings into a run's parameters (the forced, open- and closed-loop structs name
+ * them alike). */
+#define SET_INNER(p, k)                                                                               \
+    ((p)->scheme = (k).scheme, (p)->dual_max_inner = (k).max_inner, (p)->dual_orders = (k).orders, \
+     (p)->dual_scheme = (k).dual_scheme, (p)->dual_cfl = (k).cfl)
 
 /* ---- the table: the case key each parameter comes from, per binding ------------------- */
 
@@ -167,6 +193,24 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_FORCED, "dual_orders", "motion", "dual_orders"},
     {AEROSERV_CASE_BIND_FORCED, "dual_scheme", "motion", "dual_scheme"},
     {AEROSERV_CASE_BIND_FORCED, "dual_cfl", "motion", "dual_cfl"},
+
+    {AEROSERV_CASE_BIND_OPENLOOP, "scheme", "openloop", "scheme"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "steps_per_period", "openloop", "steps_per_period"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "periods", "openloop", "periods"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "dual_max_inner", "openloop", "dual_max_inner"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "dual_orders", "openloop", "dual_orders"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "dual_scheme", "openloop", "dual_scheme"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "dual_cfl", "openloop", "dual_cfl"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "q0", "openloop", "alpha0"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "qdot0", "openloop", "alphadot0"},
+
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "scheme", "control", "scheme"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "steps_per_sample", "control", "steps_per_sample"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_max_inner", "control", "dual_max_inner"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_orders", "control", "dual_orders"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_scheme", "control", "dual_scheme"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_cfl", "control", "dual_cfl"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_passes", "control", "dual_passes"},
 };
 
 aeroserv_status aeroserv_case_key_of(aeroserv_case_binding binding, const char *field, const char **section,
@@ -518,12 +562,45 @@ aeroserv_status aeroserv_case_get_forced_params(const aeroserv_case *c, aeroserv
     p->beta0 = R(c, "motion", "beta0") * DEG;
     p->beta1 = R(c, "motion", "beta1") * DEG;
     p->phase_beta = R(c, "motion", "phase_beta") * DEG;
-    p->scheme = is(c, "motion", "scheme", "dual") ? AEROSERV_COUPLED_DUAL : AEROSERV_COUPLED_EXPLICIT;
+    const inner_keys k = read_inner(c, "motion");
+    SET_INNER(p, k);
     p->steps_per_cycle = I(c, "motion", "steps_per_cycle");
     p->cycles = I(c, "motion", "cycles");
-    p->dual_max_inner = (int)I(c, "motion", "dual_max_inner");
-    p->dual_orders = R(c, "motion", "dual_orders");
-    p->dual_scheme = is(c, "motion", "dual_scheme", "newton") ? AEROSERV_STEADY_NEWTON : AEROSERV_STEADY_LUSGS;
-    p->dual_cfl = R(c, "motion", "dual_cfl");
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_case_get_openloop_params(const aeroserv_case *c, const aeroserv_structure *structure,
+                                                  aeroserv_openloop_params *p)
+{
+    if (!c || !p) return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_openloop_params_init(p);
+    const inner_keys k = read_inner(c, "openloop");
+    SET_INNER(p, k);
+    p->steps_per_period = I(c, "openloop", "steps_per_period");
+    p->periods = R(c, "openloop", "periods");
+    p->q0[0] = R(c, "openloop", "h0");
+    p->q0[1] = R(c, "openloop", "alpha0") * DEG;
+    p->q0[2] = R(c, "openloop", "beta0") * DEG;
+    /* omega_alpha in flow time: the structure's, else 2 M / U* (docs/theory.md) */
+    double wa = structure ? aeroserv_structure_get_omega_alpha(structure) : 0.0;
+    if (!structure) {
+        const double u = R(c, "structure", "u_reduced");
+        wa = u > 0 ? 2.0 * R(c, "flow", "mach") / u : 0.0;
+    }
+    /* dh/dt = hdot0 c omega_alpha, so d(h/b)/dt = 2 hdot0 omega_alpha (b = c/2) */
+    p->qdot0[0] = 2.0 * R(c, "openloop", "hdot0") * wa;
+    p->qdot0[1] = R(c, "openloop", "alphadot0") * DEG * wa;
+    p->qdot0[2] = 0.0;
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_case_get_closedloop_params(const aeroserv_case *c, aeroserv_closedloop_params *p)
+{
+    if (!c || !p) return AEROSERV_ERR_INVALID_ARG;
+    aeroserv_closedloop_params_init(p);
+    const inner_keys k = read_inner(c, "control");
+    SET_INNER(p, k);
+    p->steps_per_sample = I(c, "control", "steps_per_sample");
+    p->dual_passes = (int)I(c, "control", "dual_passes");
     return AEROSERV_OK;
 }

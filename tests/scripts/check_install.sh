@@ -31,4 +31,15 @@ cmake -S "$src" -B "$work/cmake" -DCMAKE_PREFIX_PATH="$prefix" >"$work/cmake.log
 cmake --build "$work/cmake" >>"$work/cmake.log"
 env -u LD_LIBRARY_PATH "$work/cmake/consumer_shared"
 "$work/cmake/consumer_static"
+# 3. the Python package from the prefix, finding the installed library relative to itself
+pydir="$prefix/lib/python3/dist-packages"
+[ -s "$pydir/aeroserv/_cdef.h" ] || { echo "the Python package is not installed in $pydir"; exit 1; }
+env -u LD_LIBRARY_PATH -u AEROSERV_LIBRARY PYTHONPATH="$pydir" /usr/bin/python3 -c '
+import aeroserv, os, sys
+lib = os.path.realpath(aeroserv._lib._config.LIBRARY if os.path.isabs(aeroserv._lib._config.LIBRARY) else
+                       os.path.join(os.path.dirname(aeroserv._lib.__file__), aeroserv._lib._config.LIBRARY))
+assert lib.startswith(os.path.realpath(sys.argv[1])), lib
+af = aeroserv.Airfoil("NACA0012")
+assert aeroserv.Mesh.generate(af, n_surface=32, n_layers=8).n_nodes == 256
+print("installed Python package", aeroserv.__version__, "uses", lib)' "$prefix"
 echo "install check passed"

@@ -890,6 +890,22 @@ static void test_binding(void **state)
     aeroserv_linflutter_section ls;
     assert_int_equal(aeroserv_case_get_linflutter_section(c, &ls), AEROSERV_OK);
     assert_true(ls.a == -0.2 && ls.x_alpha == 0.6 && ls.r_alpha2 == 0.25);
+    /* the runs: [openloop] with the velocities in flow time, [control]'s scheme and steps */
+    aeroserv_case *c2 = from_string("[flow]\nmach = 0.7\n[structure]\nu_reduced = 2\n[openloop]\nscheme = explicit\n"
+                                    "periods = 3\nhdot0 = 0.1\nalphadot0 = 2\nalpha0 = 1\n[control]\nscheme = dual\n"
+                                    "steps_per_sample = 16\ndual_passes = 2\ndual_scheme = newton\n");
+    aeroserv_openloop_params op;
+    assert_int_equal(aeroserv_case_get_openloop_params(c2, NULL, &op), AEROSERV_OK);
+    assert_true(op.scheme == AEROSERV_COUPLED_EXPLICIT && op.periods == 3 && op.flow == NULL);
+    assert_true(fabs(op.q0[1] - pi / 180) < 1e-15 && op.q0[0] == 0 && op.q0[2] == 0);
+    assert_true(fabs(op.qdot0[0] - 2 * 0.1 * wa) < 1e-15 && fabs(op.qdot0[1] - 2 * pi / 180 * wa) < 1e-15);
+    aeroserv_closedloop_params clp;
+    assert_int_equal(aeroserv_case_get_closedloop_params(c2, &clp), AEROSERV_OK);
+    assert_true(clp.scheme == AEROSERV_COUPLED_DUAL && clp.steps_per_sample == 16 && clp.dual_passes == 2);
+    assert_true(clp.dual_scheme == AEROSERV_STEADY_NEWTON && clp.adaptive == NULL && clp.checkpoint_path == NULL);
+    assert_int_equal(aeroserv_case_get_closedloop_params(NULL, &clp), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_case_get_openloop_params(c2, NULL, NULL), AEROSERV_ERR_INVALID_ARG);
+    aeroserv_case_destroy(c2);
 
     /* every bound member names a key of the schema */
     static const struct {
@@ -906,6 +922,8 @@ static void test_binding(void **state)
         {AEROSERV_CASE_BIND_LINFLUTTER, "damping_alpha"}, {AEROSERV_CASE_BIND_ADAPTIVE, "n_modes"},
         {AEROSERV_CASE_BIND_ADAPTIVE, "random_amplitude"}, {AEROSERV_CASE_BIND_ADAPTIVE, "rate_max"},
         {AEROSERV_CASE_BIND_ADAPTIVE, "cutoff"}, {AEROSERV_CASE_BIND_ADAPTIVE, "max_samples"},
+        {AEROSERV_CASE_BIND_OPENLOOP, "steps_per_period"}, {AEROSERV_CASE_BIND_OPENLOOP, "dual_cfl"},
+        {AEROSERV_CASE_BIND_CLOSEDLOOP, "steps_per_sample"}, {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_passes"},
     };
     for (size_t k = 0; k < sizeof members / sizeof members[0]; k++) {
         const char *sec = NULL, *key = NULL;

@@ -1,0 +1,502 @@
+"""The sampled-data loop's parts (filter, actuator, estimator, controller), the closed-loop
+run with pluggable control laws, the open-loop run, the flutter search and the linear
+(Theodorsen) reference."""
+
+import numpy as np
+
+from ._case import Case
+from ._flow import Coupled, Deformer, Flow, Structure, _create
+from ._geometry import _struct_dict
+from ._lib import AeroservError, ErrorText, Handle, Params, dptr, error, ffi, lib, params, text
+
+RESPONSE = {lib.AEROSERV_RESPONSE_DECAYING: "decaying", lib.AEROSERV_RESPONSE_GROWING: "growing",
+            lib.AEROSERV_RESPONSE_LIMIT_CYCLE: "limit cycle", lib.AEROSERV_RESPONSE_DIVERGENCE: "divergence",
+            lib.AEROSERV_RESPONSE_NEUTRAL: "neutral", lib.AEROSERV_RESPONSE_UNKNOWN: "unknown"}
+VERDICT = {lib.AEROSERV_ADAPTIVE_SUPPRESSED: "suppressed", lib.AEROSERV_ADAPTIVE_NOT_SUPPRESSED: "not suppressed",
+           lib.AEROSERV_ADAPTIVE_UNDECIDED_EARLY: "undecided (before the disturbance)",
+           lib.AEROSERV_ADAPTIVE_UNDECIDED_SHORT: "undecided (too short after the disturbance)"}
+PHASE = {lib.AEROSERV_ADAPTIVE_LEARNING: "learning", lib.AEROSERV_ADAPTIVE_ENGAGED: "engaged",
+         lib.AEROSERV_ADAPTIVE_OPEN_LOOP: "open", lib.AEROSERV_ADAPTIVE_HOLD: "hold",
+         lib.AEROSERV_ADAPTIVE_LAW: "law"}
+
+
+def _as_case(case, overrides):
+    """A Case from a path or a Case, with the overrides applied (to a given Case itself)."""
+    if not isinstance(case, Case):
+        return Case(case, overrides)
+    for k, v in (overrides or {}).items():
+        case.set(k, v)
+    return case
+
+
+class Filter(Handle):
+    """An anti-aliasing filter: ``Filter(kind="AEROSERV_FILTER_ANALOG_BUTTERWORTH", order=10,
+    omega_c=2.0, dt=0.1)``; keywords are members of aeroserv_filter_params."""
+
+    _destroy = "aeroserv_filter_destroy"
+    _last_error = "aeroserv_filter_last_error"
+
+    def __init__(self, params_=None, **kwargs):
+        p = params("filter", params_, **kwargs)
+        super().__init__(_create("filter", lib.aeroserv_filter_create, p, "aeroserv_filter"))
+
+    def step(self, x):
+        """One step of the filter's own interval dt: the output for input x."""
+        y = ffi.new("double *")
+        self._check(lib.aeroserv_filter_step(self._p(), float(x), y))
+        return y[0]
+
+    def feed(self, x, span):
+        """Advance by ``span`` (flow time) to input x at its end; the output there."""
+        y = ffi.new("double *")
+        self._check(lib.aeroserv_filter_feed(self._p(), float(x), float(span), y))
+        return y[0]
+
+    def response(self, omega):
+        """(|H|, arg H) at angular frequency omega (rad per flow time)."""
+        m, p = ffi.new("double *"), ffi.new("double *")
+        self._check(lib.aeroserv_filter_get_response(self._p(), float(omega), m, p))
+        return m[0], p[0]
+
+    def reset(self):
+        self._check(lib.aeroserv_filter_reset(self._p()))
+
+
+class Actuator(Handle):
+    """The flap actuator: first-order lag tau, rate and amplitude limits (radians, flow time)."""
+
+    _destroy = "aeroserv_actuator_destroy"
+    _last_error = "aeroserv_actuator_last_error"
+
+    def __init__(self, params_=None, **kwargs):
+        p = params("actuator", params_, **kwargs)
+        super().__init__(_create("actuator", lib.aeroserv_actuator_create, p, "aeroserv_actuator"))
+
+    def step(self, command, dt):
+        """(beta, beta_dot) after dt toward the command."""
+        b, bd = ffi.new("double *"), ffi.new("double *")
+        self._check(lib.aeroserv_actuator_step(self._p(), float(command), float(dt), b, bd))
+        return b[0], bd[0]
+
+
+class Estimator(Handle):
+    """The U-D recursive least-squares estimator of the ARMA model (2M coefficients each)."""
+
+    _destroy = "aeroserv_estimator_destroy"
+    _last_error = "aeroserv_estimator_last_error"
+
+    def __init__(self, params_=None, **kwargs):
+        p = params("estimator", params_, **kwargs)
+        super().__init__(_create("estimator", lib.aeroserv_estimator_create, p, "aeroserv_estimator"))
+
+    def step(self, u_prev, y):
+        """One update with the previous command and the new output; the prediction error."""
+        e = ffi.new("double *")
+        self._check(lib.aeroserv_estimator_step(self._p(), float(u_prev), float(y), e))
+        return e[0]
+
+    @property
+    def theta(self):
+        na, nb = ffi.new("int *"), ffi.new("int *")
+        self._check(lib.aeroserv_estimator_get_orders(self._p(), na, nb))
+        th = np.empty(na[0] + nb[0])
+        self._check(lib.aeroserv_estimator_get_theta(self._p(), dptr(th), th.size))
+        return th
+
+
+class Controller(Handle):
+    """The LQ (discrete Riccati) controller of an ARMA model."""
+
+    _destroy = "aeroserv_controller_destroy"
+    _last_error = "aeroserv_controller_last_error"
+
+    def __init__(self, params_=None, **kwargs):
+        p = params("controller", params_, **kwargs)
+        super().__init__(_create("controller", lib.aeroserv_controller_create, p, "aeroserv_controller"))
+
+    def engage(self, theta):
+        th = np.ascontiguousarray(theta, dtype=np.float64)
+        self._check(lib.aeroserv_controller_engage(self._p(), dptr(th)))
+
+    def gain(self):
+        n = lib.aeroserv_controller_get_order(self._p())
+        k = np.empty(n)
+        self._check(lib.aeroserv_controller_get_gain(self._p(), dptr(k), n))
+        return k
+
+
+class ControlInput:
+    """What a control law sees at each sample: ``k``, ``t`` and ``t_e`` (flow time), ``y`` (the
+    raw sensor), ``y_filtered``, ``u_prev`` (the previous command, rad), ``beta_max``, the
+    section's ``q`` and ``qdot`` (h/b, α, β and rates, NumPy copies) and the estimator's model
+    ``theta``."""
+
+    __slots__ = ("k", "t", "t_e", "y", "y_filtered", "u_prev", "beta_max", "q", "qdot", "theta")
+
+    def __init__(self, c):
+        self.k, self.t, self.t_e = c.k, c.t, c.t_e
+        self.y, self.y_filtered, self.u_prev, self.beta_max = c.y, c.y_filtered, c.u_prev, c.beta_max
+        self.q = np.array(list(c.q))
+        self.qdot = np.array(list(c.qdot))
+        self.theta = np.array([c.theta[i] for i in range(c.n_theta)]) if c.theta != ffi.NULL else np.empty(0)
+
+
+def _records(get, count, ctype):
+    """The records 0..count-1 of a getter as a dict of NumPy arrays (struct members)."""
+    rec = ffi.new(ctype + " *")
+    fields = [f for f, t in ffi.typeof(rec[0]).fields]
+    cols = {f: [] for f in fields}
+    for i in range(count):
+        get(i, rec)
+        for f in fields:
+            v = getattr(rec, f)
+            cols[f].append(list(v) if isinstance(v, ffi.CData) else v)
+    return {f: np.array(v) for f, v in cols.items()}
+
+
+class _Run(Handle):
+    """Shared by the open- and closed-loop runs: the per-step callback."""
+
+    def _callback(self, ctype, fn):
+        if fn is None:
+            return ffi.NULL, None
+        box = {"error": None}
+
+        def cb(user, run, step):
+            try:
+                return 1 if fn(self, int(step)) else 0
+            except BaseException as e:  # re-raised after the run returns
+                box["error"] = e
+                return 1
+
+        return ffi.callback(ctype, cb), box
+
+
+class ClosedLoop(_Run):
+    """The sampled-data loop on the coupled system: sensor, anti-aliasing filter, sampler at T_e,
+    estimator and controller (or ``control_law``, a Python function of a ControlInput that
+    returns the flap command in radians, still clamped to beta_max and sent through the
+    actuator), from the steady state of ``flow``.
+
+    ``ClosedLoop(flow, structure, deformer, adaptive=case.adaptive_params(), steps_per_sample=8)``
+    or, as the aeroserv program builds it, ``ClosedLoop.from_case(case)``."""
+
+    _destroy = "aeroserv_closedloop_destroy"
+    _last_error = "aeroserv_closedloop_last_error"
+
+    def __init__(self, flow, structure, deformer, adaptive=None, control_law=None, params_=None, **kwargs):
+        ap = params("adaptive", adaptive)
+        self._law_error = None
+        self._law = None
+        if control_law is not None:
+            def law(user, inp, command):
+                try:
+                    u = float(control_law(ControlInput(inp)))
+                except BaseException as e:  # re-raised by step()
+                    self._law_error = e
+                    return lib.AEROSERV_ERR_STATE
+                command[0] = u
+                return lib.AEROSERV_OK
+            self._law = ffi.callback("aeroserv_control_law_fn", law)
+            ap.c.control_law = self._law
+        p = params("closedloop", params_, flow=flow, structure=structure, deformer=deformer, **kwargs)
+        p.c.adaptive = ap.c
+        p._keep.append(ap)
+        err = ErrorText(p.c)
+        out = ffi.new("aeroserv_closedloop **")
+        st = lib.aeroserv_closedloop_create(p.c, out)
+        if st != lib.AEROSERV_OK:
+            raise error(st, text(err.buf), text(err.field[0]))
+        self._params = p
+        super().__init__(out[0], [flow, structure, deformer])
+        self.flow, self.structure, self.deformer = flow, structure, deformer
+
+    @classmethod
+    def from_case(cls, case, control_law=None, open_loop=False, overrides=None):
+        """The run of ``aeroserv closedloop CASE``: the mesh, the steady start, the section
+        (2 DOF with the kinematic actuator, 3 with the servo), the deformer and the loop, all
+        bound from the case (a path, a Case, and ``overrides`` as ``--set``)."""
+        case = _as_case(case, overrides)
+        sp = case.structure_params()
+        if not sp.flap_servo:
+            sp.n_dof = 2  # kinematic: the flap is the actuator's output, its inertia neglected
+        try:  # the section first: a refused parameter is told before the mesh and the steady start
+            structure = Structure(sp)
+        except AeroservError as e:
+            raise case.refusal("structure_servo" if sp.flap_servo else "structure", e) from None
+        mesh = case.mesh()
+        flow = Flow(mesh, case.flow_params(aeroelastic=True))
+        flow.solve_steady(case.steady_params())
+        w0 = flow.state()
+        flow.reset()
+        flow.set_state(w0)
+        deformer = Deformer(mesh, case.deformer_params(aeroelastic=True))
+        cp = case.closedloop_params()
+        cp.open_loop = 1 if open_loop else 0
+        try:
+            run = cls(flow, structure, deformer, case.adaptive_params(), control_law, cp)
+        except AeroservError as e:
+            raise case.refusal("adaptive" if e.field not in ("steps_per_sample",) else "closedloop", e) from None
+        run.mesh = mesh
+        return run
+
+    def _raise_law(self, st):
+        if self._law_error is not None:
+            e, self._law_error = self._law_error, None
+            raise e
+        self._check(st)
+
+    def step(self):
+        """One flow step (a sample every steps_per_sample steps)."""
+        self._raise_law(lib.aeroserv_closedloop_step(self._p()))
+
+    def run(self, callback=None):
+        """Run to the end (adaptive max_samples samples); ``callback(run, step)`` after each step
+        may return True to stop. Returns result()."""
+        cb, box = self._callback("aeroserv_closedloop_step_fn", callback)
+        st = lib.aeroserv_closedloop_run(self._p(), cb, ffi.NULL)
+        if box and box["error"] is not None:
+            raise box["error"]
+        self._raise_law(st)
+        return self.result()
+
+    @property
+    def steps_per_sample(self):
+        return int(lib.aeroserv_closedloop_get_steps_per_sample(self._p()))
+
+    @property
+    def dt(self):
+        return lib.aeroserv_closedloop_get_dt(self._p())
+
+    @property
+    def sampling_time(self):
+        return lib.aeroserv_adaptive_get_sampling_time(lib.aeroserv_closedloop_get_adaptive(self._p()))
+
+    @property
+    def coupled(self):
+        return Coupled._borrowed(lib.aeroserv_closedloop_get_coupled(self._p()), self)
+
+    def result(self):
+        """Counts (samples, steps, inner_total, unconverged), the pitch envelope with its
+        ``verdict`` (a word) and the actuator loads."""
+        r = ffi.new("aeroserv_closedloop_result *")
+        r.struct_size = ffi.sizeof("aeroserv_closedloop_result")
+        self._check(lib.aeroserv_closedloop_get_result(self._p(), r))
+        d = {f: getattr(r, f) for f in ("samples", "steps", "total_steps", "restart_step", "inner_total",
+                                        "unconverged", "spring_unconverged")}
+        d["envelope"] = {f: getattr(r.envelope, f) for f, _ in ffi.typeof(r.envelope).fields if f != "struct_size"}
+        d["verdict"] = VERDICT.get(r.envelope.verdict, "unknown")
+        d["loads"] = {f: getattr(r.loads, f) for f, _ in ffi.typeof(r.loads).fields if f != "struct_size"}
+        return d
+
+    def samples(self):
+        """The sample records as a dict of NumPy arrays: k, t, y, y_filtered, command, beta, h,
+        alpha, phase (see PHASE), theta (samples × 64), ..."""
+        a = lib.aeroserv_closedloop_get_adaptive(self._p())
+        n = lib.aeroserv_adaptive_get_sample_count(a)
+        return _records(lambda i, rec: lib.aeroserv_adaptive_get_sample(a, i, rec), n, "aeroserv_adaptive_sample")
+
+    def steps(self):
+        """The per-step records (t, h, alpha, beta, command, y, y_filtered, ch, torque, ...)."""
+        a = lib.aeroserv_closedloop_get_adaptive(self._p())
+        n = lib.aeroserv_adaptive_get_step_count(a)
+        return _records(lambda i, rec: lib.aeroserv_adaptive_get_step_record(a, i, rec), n,
+                        "aeroserv_adaptive_step_record")
+
+    def checkpoint_write(self, path):
+        self._check(lib.aeroserv_closedloop_checkpoint_write(self._p(), str(path).encode()))
+
+    def checkpoint_read(self, path):
+        self._check(lib.aeroserv_closedloop_checkpoint_read(self._p(), str(path).encode()))
+
+
+class OpenLoop(_Run):
+    """An open-loop aeroelastic run from an initial disturbance: ``OpenLoop(flow, structure,
+    deformer, periods=15, qdot0=[...])`` or ``OpenLoop.from_case(case)``; ``run()`` returns the
+    result with its classification (decaying, growing, limit cycle, divergence)."""
+
+    _destroy = "aeroserv_openloop_destroy"
+    _last_error = "aeroserv_openloop_last_error"
+
+    def __init__(self, flow, structure, deformer, params_=None, **kwargs):
+        p = params("openloop", params_, flow=flow, structure=structure, deformer=deformer, **kwargs)
+        super().__init__(_create("openloop", lib.aeroserv_openloop_create, p, "aeroserv_openloop"),
+                         [flow, structure, deformer])
+        self.flow, self.structure, self.deformer = flow, structure, deformer
+
+    @classmethod
+    def from_case(cls, case, u_reduced=None, overrides=None, mesh=None):
+        """The run of ``aeroserv openloop CASE`` (at ``u_reduced`` if given): section, mesh (or
+        ``mesh``, to reuse one over a search), the steady start when [openloop] start = steady,
+        deformer and run, bound from the case."""
+        case = _as_case(case, overrides)
+        sp = case.structure_params()
+        if u_reduced is not None:
+            sp.u_reduced = float(u_reduced)
+        try:
+            structure = Structure(sp)
+        except AeroservError as e:
+            raise case.refusal("structure", e) from None
+        mesh = mesh if mesh is not None else case.mesh()
+        flow = Flow(mesh, case.flow_params(aeroelastic=True))
+        if case.get("openloop.start") == "steady":
+            flow.solve_steady(case.steady_params())
+            w0 = flow.state()
+            flow.reset()
+            flow.set_state(w0)
+        deformer = Deformer(mesh, case.deformer_params(aeroelastic=True))
+        run = cls(flow, structure, deformer, case.openloop_params(structure))
+        run.mesh = mesh
+        return run
+
+    def step(self):
+        self._check(lib.aeroserv_openloop_step(self._p()))
+
+    def run(self, callback=None):
+        """Run to the end; ``callback(run, step)`` may return True to stop. Returns result()."""
+        cb, box = self._callback("aeroserv_openloop_step_fn", callback)
+        st = lib.aeroserv_openloop_run(self._p(), cb, ffi.NULL)
+        if box and box["error"] is not None:
+            raise box["error"]
+        self._check(st)
+        return self.result()
+
+    @property
+    def dt(self):
+        return lib.aeroserv_openloop_get_dt(self._p())
+
+    @property
+    def omega_alpha(self):
+        return lib.aeroserv_openloop_get_omega_alpha(self._p())
+
+    @property
+    def coupled(self):
+        return Coupled._borrowed(lib.aeroserv_openloop_get_coupled(self._p()), self)
+
+    def history(self):
+        """Rows 0..steps (t, h, alpha, beta, cl, cm, ch) as a dict of NumPy arrays."""
+        n = lib.aeroserv_openloop_get_step_count(self._p()) + 1
+        return _records(lambda i, rec: self._check(lib.aeroserv_openloop_get_row(self._p(), i, rec)), n,
+                        "aeroserv_openloop_row")
+
+    def result(self):
+        """steps, inner_total, unconverged, kind (a word), zeta and omega of the dominant mode,
+        lco_amplitude, unstable, and the modal classification (every degree of freedom)."""
+        r = ffi.new("aeroserv_openloop_result *")
+        r.struct_size = ffi.sizeof("aeroserv_openloop_result")
+        self._check(lib.aeroserv_openloop_get_result(self._p(), r))
+        d = {"steps": r.steps, "inner_total": r.inner_total, "unconverged": r.unconverged,
+             "classified": bool(r.classified), "kind": RESPONSE.get(r.kind, "unknown"), "kind_code": int(r.kind),
+             "zeta": r.dominant.zeta, "omega": r.dominant.omega, "lco_amplitude": r.lco_amplitude,
+             "unstable": bool(r.unstable)}
+        if r.modal_classified:
+            m = r.modal
+            d["modal"] = {"kind": RESPONSE.get(m.kind), "transient": RESPONSE.get(m.transient),
+                          "end_state": RESPONSE.get(m.end_state), "dominant": m.dominant,
+                          "end_amplitude": [m.end_amplitude[i] for i in range(m.n_modes)]}
+        return d
+
+
+class FlutterSearch(Handle):
+    """The flutter-boundary search (a bracket refined by the Illinois false position): ask
+    ``next()`` for a reduced velocity, answer with ``feed(u, unstable, kind, zeta, omega)``, until
+    ``next()`` is None; then ``result()``. ``search(run_at)`` does the loop for a function
+    ``run_at(u)`` that returns an OpenLoop result (a dict with unstable, kind_code, zeta, omega)."""
+
+    _destroy = "aeroserv_flutter_search_destroy"
+    _last_error = "aeroserv_flutter_search_last_error"
+
+    def __init__(self, params_=None, **kwargs):
+        p = params("flutter_search", params_, **kwargs)
+        super().__init__(_create("flutter_search", lib.aeroserv_flutter_search_create, p, "aeroserv_flutter_search"))
+
+    def next(self):
+        u = ffi.new("double *")
+        return u[0] if lib.aeroserv_flutter_search_next(self._p(), u) else None
+
+    def feed(self, u, unstable, kind=lib.AEROSERV_RESPONSE_UNKNOWN, zeta=0.0, omega=0.0):
+        """One run's answer; ``unstable`` -1 for a failed run."""
+        r = ffi.new("aeroserv_flutter_run *", {"u": u, "unstable": int(unstable), "kind": kind, "zeta": zeta,
+                                              "omega": omega})
+        self._check(lib.aeroserv_flutter_search_feed(self._p(), r))
+
+    def search(self, run_at):
+        """Drive the search with ``run_at(u)``; a run that raises AeroservError counts as failed."""
+        while True:
+            u = self.next()
+            if u is None:
+                return self.result()
+            try:
+                r = run_at(u)
+                self.feed(u, 1 if r["unstable"] else 0, r.get("kind_code", lib.AEROSERV_RESPONSE_UNKNOWN),
+                          r.get("zeta", 0.0), r.get("omega", 0.0))
+            except AeroservError:
+                self.feed(u, -1)
+
+    def result(self):
+        """status (searching, bracketed, none in range, failed), u_flutter, its bracket, omega,
+        static_divergence (the boundary is a divergence, not flutter) and runs."""
+        r = ffi.new("aeroserv_flutter_result *")
+        r.struct_size = ffi.sizeof("aeroserv_flutter_result")
+        self._check(lib.aeroserv_flutter_search_get_result(self._p(), r))
+        names = {lib.AEROSERV_FLUTTER_SEARCHING: "searching", lib.AEROSERV_FLUTTER_BRACKETED: "bracketed",
+                 lib.AEROSERV_FLUTTER_NONE_IN_RANGE: "none in range", lib.AEROSERV_FLUTTER_FAILED: "failed"}
+        d = {f: getattr(r, f) for f, _ in ffi.typeof(r[0]).fields if f != "struct_size"}
+        d["status"] = names.get(r.status, "unknown")
+        d["kind"] = RESPONSE.get(r.kind, "unknown")
+        d["static_divergence"] = bool(r.static_divergence)
+        return d
+
+
+def _section(section, kwargs):
+    return params("linflutter", section, **kwargs)
+
+
+def linflutter(section=None, method="pk", exact=True, **kwargs):
+    """The linear (Theodorsen) flutter point of a typical section: u_flutter (U / (b ω_α)),
+    k_flutter, omega_ratio, mode. ``section``: a Params("linflutter") (e.g.
+    ``case.linflutter_section()``) or keywords of aeroserv_linflutter_section."""
+    s = _section(section, kwargs)
+    out = ffi.new("aeroserv_linflutter_result *")
+    err = ErrorText()
+    s.c.error_field = err.field
+    m = lib.AEROSERV_LINFLUTTER_PK if method == "pk" else lib.AEROSERV_LINFLUTTER_K
+    st = lib.aeroserv_linflutter_solve(s.c, m, 1 if exact else 0, out, err.buf, 512)
+    if st != lib.AEROSERV_OK:
+        raise error(st, text(err.buf), text(err.field[0]))
+    return _struct_dict(out[0])
+
+
+def pk_sweep(u, section=None, exact=True, **kwargs):
+    """(damping, frequency): arrays (len(u), n_dof) of the p-k roots at the reduced speeds u."""
+    s = _section(section, kwargs)
+    u = np.ascontiguousarray(u, dtype=np.float64)
+    n = s.n_dof
+    g, f = np.empty((u.size, n)), np.empty((u.size, n))
+    err = ErrorText()
+    st = lib.aeroserv_linflutter_pk_sweep(s.c, 1 if exact else 0, dptr(u), u.size, dptr(g), dptr(f), err.buf, 512)
+    if st != lib.AEROSERV_OK:
+        raise error(st, text(err.buf))
+    return g, f
+
+
+def theodorsen(k, exact=True):
+    """Theodorsen's function C(k) as a complex number."""
+    re, im = ffi.new("double *"), ffi.new("double *")
+    st = lib.aeroserv_linflutter_theodorsen(float(k), 1 if exact else 0, re, im)
+    if st != lib.AEROSERV_OK:
+        raise error(st)
+    return complex(re[0], im[0])
+
+
+def classify(y, dt, **kwargs):
+    """Classify a response history: (kind, zeta, omega, lco_amplitude)."""
+    y = np.ascontiguousarray(y, dtype=np.float64)
+    p = params("identify", **kwargs)
+    kind, dom, lco = ffi.new("aeroserv_response_kind *"), ffi.new("aeroserv_damping_estimate *"), ffi.new("double *")
+    st = lib.aeroserv_identify_classify(dptr(y), y.size, float(dt), kind, dom, lco, p.c)
+    if st != lib.AEROSERV_OK:
+        raise error(st, text(p.c.error_text) if p.c.error_text != ffi.NULL else "")
+    return RESPONSE.get(kind[0], "unknown"), dom.zeta, dom.omega, lco[0]
+
+

@@ -1,0 +1,1 @@
+/* Empty: cffi knows size_t (python/CMakeLists.txt preprocesses the public headers). */

@@ -1,0 +1,259 @@
+"""pytest for the Python package (run by ctest as python.pytest, and by hand:
+``PYTHONPATH=build/python AEROSERV_BINARY_DIR=build /usr/bin/python3 -m pytest tests/python``)."""
+import gc
+import math
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import aeroserv
+
+SRC = os.environ.get("AEROSERV_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BIN = os.environ.get("AEROSERV_BINARY_DIR", os.path.join(SRC, "build"))
+DEG = math.pi / 180
+COARSE = {"mesh.n_surface": 48, "mesh.n_layers": 12, "mesh.first_height": 0.02}
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    """A 48 x 12 O-mesh about the NACA 64A006 (576 nodes)."""
+    af = aeroserv.Airfoil("NACA64A006")
+    return aeroserv.Mesh.generate(af, n_surface=48, n_layers=12, first_height=0.02)
+
+
+def test_version_matches_the_library():
+    assert aeroserv.__version__ == aeroserv.ffi.string(aeroserv.lib.aeroserv_version_string()).decode()
+    assert re.match(r"^\d+\.\d+\.\d+$", aeroserv.__version__)
+
+
+def test_two_flow_steps_on_a_coarse_mesh(coarse):
+    flow = aeroserv.Flow(coarse, mach=0.7, alpha_deg=0.0)
+    rep = flow.solve_steady(orders=3, max_iter=3000)
+    assert rep["converged"] == 1 and rep["orders"] >= 3
+    dt = 0.05
+    for _ in range(2):
+        r = flow.step_dual(dt, max_inner=40, orders=2)
+        assert r["inner"] >= 1
+    assert flow.time == pytest.approx(2 * dt, rel=1e-14)
+    # the fields, straight from the library into NumPy, agree with each other: M = |u| / c
+    f = flow.fields(("density", "velocity_x", "velocity_y", "pressure", "mach"))
+    n = coarse.n_nodes
+    assert all(v.shape == (n,) and np.all(np.isfinite(v)) for v in f.values())
+    c = np.sqrt(1.4 * f["pressure"] / f["density"])
+    np.testing.assert_allclose(np.hypot(f["velocity_x"], f["velocity_y"]) / c, f["mach"], rtol=1e-12)
+    w = flow.state()
+    np.testing.assert_allclose(w[0], f["density"], rtol=0, atol=0)
+    # symmetric section at zero incidence: no lift, no moment
+    loads = flow.loads
+    assert abs(loads["cl"]) < 1e-8 and abs(loads["cm"]) < 1e-8 and loads["cd"] > 0
+    out = np.empty(n)
+    assert flow.field("mach", out=out) is out
+
+
+def test_mesh_arrays(coarse, tmp_path):
+    x, y = coarse.coords()
+    t, nodes = coarse.cells()
+    counts = coarse.counts
+    assert x.shape == (counts["n_nodes"],) and nodes.shape == (counts["n_cells"], 4)
+    assert nodes[:, :3].max() < counts["n_nodes"] and np.all(nodes[t == 0, 3] == -1)
+    wall = coarse.wall_nodes()
+    assert wall.size == counts["n_wall_nodes"] and np.all(np.hypot(x[wall] - 0.5, y[wall]) <= 0.5 + 1e-12)
+    path = tmp_path / "m.vtu"
+    coarse.write_vtu(path, {"r": np.hypot(x, y), "xy": np.stack([x, y], axis=1)})
+    assert path.stat().st_size > 0
+    with pytest.raises(ValueError):
+        coarse.write_vtu(tmp_path / "bad.vtu", {"r": np.zeros(3)})
+
+
+def test_linflutter_agrees_with_the_program():
+    case = os.path.join(SRC, "cases", "demo_suppression.ini")
+    out = subprocess.run([os.path.join(BIN, "aeroserv"), "linflutter", case, "--set", "output.png=false",
+                          "--set", "output.dir=" + os.path.join(BIN, "tests", "python_linflutter")],
+                         capture_output=True, text=True, check=True).stdout
+    m = re.search(r"p-k method\s+U_f = ([0-9.]+), k_f = ([0-9.]+)", out)
+    assert m, out
+    r = aeroserv.linflutter(aeroserv.Case(case).linflutter_section())
+    assert r["u_flutter"] == pytest.approx(float(m.group(1)), abs=6e-5)
+    assert r["k_flutter"] == pytest.approx(float(m.group(2)), abs=6e-5)
+    # Isogai's case A: the elastic axis ahead of the leading edge (a = -2) is a section like any other
+    iso = aeroserv.linflutter(n_dof=2, a=-2.0, x_alpha=1.8, r_alpha2=3.48, omega_h_over_alpha=1.0, mu=60)
+    iso_k = aeroserv.linflutter(method="k", n_dof=2, a=-2.0, x_alpha=1.8, r_alpha2=3.48, omega_h_over_alpha=1.0,
+                                mu=60)
+    assert iso["u_flutter"] == pytest.approx(iso_k["u_flutter"], rel=1e-6)
+    g, f = aeroserv.pk_sweep([iso["u_flutter"] * 0.9, iso["u_flutter"] * 1.1], n_dof=2, a=-2.0, x_alpha=1.8,
+                             r_alpha2=3.48, omega_h_over_alpha=1.0, mu=60)
+    assert g.shape == (2, 2) and g[0].max() < 0 < g[1].max()
+
+
+def _example_rows(text):
+    rows = {}
+    for line in text.splitlines():
+        m = re.match(r"sample\s+(\d+)\s+(\w+)\s+([-+0-9.e]+)\s+([-+0-9.]+)\s+([-+0-9.]+)\s+([-+0-9.]+)", line)
+        if m:
+            rows[int(m.group(1))] = (m.group(2), float(m.group(3)), float(m.group(4)), float(m.group(6)))
+    return rows
+
+
+def test_closed_loop_with_a_python_law_is_the_c_program():
+    """examples/closed_loop.c with its fixed-gain law against the same run from Python."""
+    samples, sps, gain = 40, 4, 0.5
+    out = subprocess.run([os.path.join(BIN, "examples", "closed_loop"), str(samples), str(sps), str(gain)],
+                         capture_output=True, text=True, check=True).stdout
+    ref = _example_rows(out)
+    assert len(ref) == samples
+    af = aeroserv.Airfoil("NACA64A006")
+    mesh = aeroserv.Mesh.generate(af, n_surface=48, n_layers=12, first_height=0.02)
+    flow = aeroserv.Flow(mesh, mach=0.85, moment_x=0.4, hinge_x=0.75)
+    flow.solve_steady(orders=5)
+    st = aeroserv.Structure(n_dof=2, a=-0.2, x_alpha=0.2, r_alpha2=0.3025, omega_h_ratio=0.3, mu=50, mach=0.85,
+                            u_reduced=3.0)
+    dfm = aeroserv.Deformer(mesh, pivot_x=0.4, hinge_x=0.75)
+    seen = []
+
+    def law(inp):
+        seen.append((inp.k, inp.y_filtered, inp.u_prev, inp.beta_max))
+        return -gain * inp.y_filtered
+
+    run = aeroserv.ClosedLoop(flow, st, dfm, adaptive={"beta_max": 2 * DEG, "max_samples": samples},
+                              control_law=law, steps_per_sample=sps, dual_max_inner=20, dual_orders=2)
+    res = run.run()
+    s = run.samples()
+    assert len(s["k"]) == samples and res["samples"] == samples and res["steps"] == samples * sps
+    for k in range(samples):
+        phase, yf, cmd_deg, alpha_deg = ref[k]
+        assert aeroserv.PHASE[int(s["phase"][k])] == phase
+        assert s["y_filtered"][k] == pytest.approx(yf, rel=1e-4, abs=1e-14)
+        assert s["command"][k] / DEG == pytest.approx(cmd_deg, abs=6e-5)
+        assert s["alpha"][k] / DEG == pytest.approx(alpha_deg, abs=6e-5)
+    # the law is asked once per sample after the learning period; its command is clamped
+    learning = int(np.sum(s["phase"] == aeroserv.lib.AEROSERV_ADAPTIVE_LEARNING))
+    assert [k for k, *_ in seen] == list(range(learning, samples))
+    for k, yf, _, bmax in seen:
+        assert bmax == pytest.approx(2 * DEG)
+        assert s["command"][k] == pytest.approx(max(-bmax, min(bmax, -gain * yf)), abs=1e-15)
+    assert res["verdict"] in aeroserv.VERDICT.values()
+
+
+def test_a_failing_law_raises_its_exception(coarse):
+    case = aeroserv.Case(os.path.join(SRC, "cases", "demo_suppression.ini"),
+                         dict(COARSE, **{"control.samples": 30, "control.learning": 4, "control.disturb_after": 10,
+                                         "control.dual_max_inner": 10, "steady.orders": 3}))
+
+    def law(inp):
+        if inp.k == 6:
+            raise ZeroDivisionError("law failed at sample 6")
+        return 0.0
+
+    run = aeroserv.ClosedLoop.from_case(case, control_law=law)
+    with pytest.raises(ZeroDivisionError, match="sample 6"):
+        run.run()
+    assert list(run.samples()["k"]) == list(range(6))  # the samples before the failing one are kept
+
+
+def test_open_loop_from_a_case():
+    case = aeroserv.Case(os.path.join(SRC, "cases", "demo_suppression.ini"),
+                         dict(COARSE, **{"openloop.periods": 2, "openloop.steps_per_period": 16,
+                                         "openloop.dual_max_inner": 10, "steady.orders": 3}))
+    run = aeroserv.OpenLoop.from_case(case)
+    res = run.run()
+    h = run.history()
+    assert res["steps"] == 32 and len(h["t"]) == 33
+    assert h["t"][-1] == pytest.approx(2 * 2 * math.pi / run.omega_alpha, rel=1e-12)
+    q, qd = run.coupled.state()
+    assert q[1] == pytest.approx(h["alpha"][-1], abs=0)
+    # the initial plunge velocity of [openloop] hdot0 (c ω_α) in flow time: d(h/b)/dt = 2 hdot0 ω_α
+    assert case.openloop_params().qdot0[0] == pytest.approx(2 * case["openloop.hdot0"] * run.omega_alpha)
+
+
+def test_flutter_search_brackets_a_boundary():
+    s = aeroserv.FlutterSearch(u_low=1.0, u_high=4.0, tolerance=1e-3)
+
+    def run_at(u):  # a synthetic section: damping crosses zero at U = 2.345
+        zeta = 0.1 * (2.345 - u)
+        return {"unstable": zeta < 0, "kind_code": aeroserv.lib.AEROSERV_RESPONSE_GROWING if zeta < 0
+                else aeroserv.lib.AEROSERV_RESPONSE_DECAYING, "zeta": zeta, "omega": 0.7}
+
+    r = s.search(run_at)
+    assert r["status"] == "bracketed" and not r["static_divergence"]
+    assert r["u_stable"] <= 2.345 <= r["u_unstable"] and r["u_unstable"] - r["u_stable"] <= 1e-3 * 2.345 + 1e-12
+
+
+def test_filter_is_the_analog_butterworth():
+    f = aeroserv.Filter(kind="AEROSERV_FILTER_ANALOG_BUTTERWORTH", order=10, omega_c=2.0, dt=0.1)
+    assert aeroserv.Params("filter", kind="analog_butterworth").kind == aeroserv.lib.AEROSERV_FILTER_ANALOG_BUTTERWORTH
+    with pytest.raises(ValueError, match="kind: 'butter' is none of"):
+        aeroserv.Params("filter", kind="butter")
+    mag, _ = f.response(2.0)
+    assert mag == pytest.approx(1 / math.sqrt(2), rel=1e-12)
+    assert f.response(0.0)[0] == pytest.approx(1.0, rel=1e-12)
+    # the step response settles at 1 (its slowest pole decays as exp(-omega_c sin(pi/20) t), 1e-13 at t = 100)
+    y = [f.feed(1.0, 0.1) for _ in range(1000)]
+    assert y[-1] == pytest.approx(1.0, abs=1e-10)
+
+
+def test_bad_input_raises_with_the_library_text(coarse, tmp_path):
+    with pytest.raises(aeroserv.AeroservError) as e:
+        aeroserv.Flow(coarse, mach=-1)
+    assert e.value.status == aeroserv.lib.AEROSERV_ERR_OUT_OF_RANGE and e.value.field == "mach"
+    assert "mach = -1" in e.value.message and e.value.name == "AEROSERV_ERR_OUT_OF_RANGE"
+    case = aeroserv.Case.from_string("[flow]\nmach = 0.8\n", "inline.ini")
+    with pytest.raises(aeroserv.AeroservError) as e:
+        case.set("flow.nonsense", 1)
+    assert e.value.status == aeroserv.lib.AEROSERV_ERR_UNKNOWN_KEY
+    with pytest.raises(aeroserv.AeroservError) as e:
+        case.set("flow.mach", "fast")
+    assert e.value.status == aeroserv.lib.AEROSERV_ERR_PARSE and "fast" in e.value.message
+    bad = tmp_path / "bad.ini"
+    bad.write_text("[flow]\nmach = 0.8\n[structure\n")
+    with pytest.raises(aeroserv.AeroservError) as e:
+        aeroserv.Case(str(bad))
+    assert "bad.ini:3" in e.value.message
+    with pytest.raises(aeroserv.AeroservError) as e:
+        aeroserv.Mesh.read(str(tmp_path / "missing.su2"))
+    assert "missing.su2" in e.value.message
+    with pytest.raises(TypeError, match="no settable member 'machh'"):
+        aeroserv.Flow(coarse, machh=0.8)
+    # a refused case parameter names its case key
+    c2 = aeroserv.Case.from_string("[structure]\nx_alpha = 0.6\nr_alpha2 = 0.25\n", "sec.ini")
+    with pytest.raises(aeroserv.AeroservError) as e:
+        aeroserv.ClosedLoop.from_case(c2)
+    assert "sec.ini" in e.value.message and "r_alpha2" in e.value.message
+
+
+def test_handles_are_freed_deterministically(coarse):
+    af = aeroserv.Airfoil("NACA0012")
+    mesh = aeroserv.Mesh.generate(af, n_surface=32, n_layers=8, first_height=0.02)
+    with aeroserv.Flow(mesh, mach=0.5) as flow:
+        with pytest.raises(aeroserv.AeroservError, match="close Flow first"):
+            mesh.close()
+        assert not flow.closed
+    assert flow.closed
+    with pytest.raises(aeroserv.AeroservError, match="closed"):
+        flow.loads
+    mesh.close()
+    mesh.close()  # idempotent
+    # and by the garbage collector, children before parents
+    for _ in range(20):
+        m = aeroserv.Mesh.generate(af, n_surface=32, n_layers=8, first_height=0.02)
+        f = aeroserv.Flow(m, mach=0.5)
+        del m, f
+    gc.collect()
+
+
+def test_the_docs_example_runs_as_written(tmp_path):
+    """Every ```python block of docs/python.md, in order, from the repository root."""
+    text = open(os.path.join(SRC, "docs", "python.md"), encoding="utf-8").read()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks
+    cwd = os.getcwd()
+    os.chdir(SRC)
+    try:
+        env = {}
+        for b in blocks:
+            exec(compile(b, "docs/python.md", "exec"), env)
+    finally:
+        os.chdir(cwd)
+    assert env["result"]["status"] == "bracketed"
