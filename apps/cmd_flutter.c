@@ -453,18 +453,19 @@ static int run_at(fl_ctx *x, int k, double u, fl_run *out)
     r.steps = run.rows > 0 ? (long)run.rows - 1 : 0;
     /* as flutter_runs.csv will give them back, so that a resumed search takes the same
      * false-position steps */
-    r.zeta = as_stored(run.dom.zeta);
-    r.omega = as_stored(run.dom.omega);
+    /* the verdict of every mode (a flap mode small in pitch decides too), else the pitch's */
+    r.zeta = as_stored(run.verdict_zeta);
+    r.omega = as_stored(run.verdict_omega);
     r.lco = as_stored(run.lco_amp);
-    snprintf(r.outcome, sizeof r.outcome, "%s", outcome_word(run.kind));
+    snprintf(r.outcome, sizeof r.outcome, "%s", outcome_word(run.verdict));
     if (er < 0) {
         snprintf(r.msg, sizeof r.msg, "%.450s", run.msg);
         goto failed;
     }
     if (er > 0) {
         /* a breakdown of a response already seen growing counts as unstable */
-        if (run.classified && (run.kind == AEROSERV_RESPONSE_GROWING || run.kind == AEROSERV_RESPONSE_LIMIT_CYCLE ||
-                               run.kind == AEROSERV_RESPONSE_DIVERGENCE)) {
+        if (run.classified && (run.verdict == AEROSERV_RESPONSE_GROWING || run.verdict == AEROSERV_RESPONSE_LIMIT_CYCLE ||
+                               run.verdict == AEROSERV_RESPONSE_DIVERGENCE)) {
             r.unstable = 1;
             snprintf(r.msg, sizeof r.msg, "breakdown after a growing response (counted unstable): %.400s", run.msg);
         } else if (grew_before_breakdown(&run)) {

@@ -197,6 +197,10 @@ int ol_run_exec(ol_run *r)
         r->unstable = res.unstable;
         r->modal_classified = res.modal_classified;
         r->modal = res.modal;
+        r->verdict_modal = res.verdict_modal;
+        r->verdict = res.verdict;
+        r->verdict_zeta = res.verdict_zeta;
+        r->verdict_omega = res.verdict_omega;
     }
     r->spring_unconverged = aeroserv_coupled_get_spring_unconverged(r->cpl);
     r->cpl = NULL;
@@ -481,12 +485,29 @@ int cmd_openloop(const app_options *o)
             const aeroserv_mode_response *md = &run.modal.modes[i];
             ADD("    mode %d (%.4g omega_alpha): %s, zeta %+.4f -> %s, zeta %+.5f; %.1f %% of the energy at the end%s\n",
                 i + 1, w[i], ol_kind_name(md->transient), md->zeta_transient, ol_kind_name(md->end_state),
-                md->zeta_end, 100.0 * md->energy_share, i == run.modal.dominant ? "  (decides)" : "");
+                md->zeta_end, 100.0 * md->energy_share, i == run.modal.dominant ? "  (dominant)" : "");
+        }
+        if (run.modal.n_poles > 0) {
+            ADD("  aeroelastic    the poles of all coordinates (fit confidence %.3f), omega/omega_alpha, zeta, energy:",
+                run.modal.pole_confidence);
+            for (int i = 0; i < run.modal.n_poles; i++)
+                ADD("%s %.4g %+.5f %.2g%s", i ? ";" : "", run.modal.poles[i].omega, run.modal.poles[i].zeta,
+                    run.modal.poles[i].energy_share, run.modal.poles[i].significant ? "" : " (not counted)");
+            ADD("\n");
         }
         ADD("  end state      %s -> %s: last cycle |h/b| %.4g, |alpha| %.4g deg", ol_kind_name(run.modal.transient),
             ol_kind_name(run.modal.end_state), run.modal.end_amplitude[0], run.modal.end_amplitude[1] / DEG);
         if (run.modal.n_modes == 3) ADD(", |beta| %.4g deg", run.modal.end_amplitude[2] / DEG);
         ADD("\n");
+    }
+    if (run.classified) {
+        int by_poles = run.verdict_modal && run.modal.first_half_fitted;
+        for (int i = 0; run.verdict_modal && i < run.modal.n_poles; i++) by_poles |= run.modal.poles[i].significant;
+        ADD("  verdict        %s: %s, zeta %+.5f at omega/omega_alpha %.4f (docs/identify.md, \"The verdict\")\n",
+            run.unstable ? "UNSTABLE" : "stable",
+            by_poles ? "the least stable aeroelastic mode"
+                     : run.verdict_modal ? "the dominant structural mode" : "the pitch history",
+            run.verdict_zeta, run.verdict_omega);
     }
     double amax = 0, hmax = 0, last[OL_NCOL] = {0};
     for (size_t k = 0; k < run.rows; k++) {

@@ -79,6 +79,9 @@ typedef struct ol_run {
     int unstable;                 /* the library's reading of the classification */
     int modal_classified;         /* every structural mode (the library's aeroserv_identify_classify_modes) */
     aeroserv_modal_response modal;
+    int verdict_modal;            /* the verdict (unstable) is the modes' (1) or the pitch history's (0) */
+    aeroserv_response_kind verdict; /* the deciding response, its damping and omega/omega_alpha */
+    double verdict_zeta, verdict_omega;
 } ol_run;
 
 /* Run (the library's aeroserv_openloop): coupled system created, initial state set (or

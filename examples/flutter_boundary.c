@@ -71,7 +71,7 @@ int main(int argc, char **argv)
             (op.structure = s, op.qdot0[0] = -0.04 * aeroserv_structure_get_omega_alpha(s), 1) &&
             aeroserv_openloop_create(&op, &run) == AEROSERV_OK && aeroserv_openloop_run(run, NULL, NULL) == AEROSERV_OK &&
             aeroserv_openloop_get_result(run, &res) == AEROSERV_OK)
-            fr = (aeroserv_flutter_run){u, res.unstable, res.kind, res.dominant.zeta, res.dominant.omega};
+            fr = (aeroserv_flutter_run){u, res.unstable, res.verdict, res.verdict_zeta, res.verdict_omega};
         printf("U %-8.5f %-8s zeta %+.5f omega/omega_alpha %.4f\n", u, fr.unstable < 0 ? "failed" : fr.unstable ? "unstable" : "stable",
                fr.zeta, fr.omega);
         aeroserv_flutter_search_feed(search, &fr);

@@ -232,6 +232,22 @@ typedef struct aeroserv_mode_response {
     double energy_share;               ///< its share of the structural energy at the end, (1/2) w_i^2 A_i^2 / sum
 } aeroserv_mode_response;
 
+/** @brief Most aeroelastic modes (poles) aeroserv_identify_classify_modes() reports. @since 0.3 */
+#define AEROSERV_IDENTIFY_MAX_POLES 12
+
+/** @brief One aeroelastic mode of a record: a pole of all coordinates together (the
+ *  multi-channel matrix pencil of the modal coordinates). @since 0.3 */
+typedef struct aeroserv_aeroelastic_mode {
+    double zeta;          ///< damping ratio (a real pole: +1 decaying, -1 growing)
+    double omega;         ///< frequency, rad per the record's time unit (a real pole: its rate |s|)
+    double energy_share;  ///< its share of the structural energy at the end of the record (modal energy
+                          ///< (1/2) sum_j w_j^2 A_j^2 of its amplitudes A_j in the in-vacuo coordinates)
+    int real;             ///< 1 for a real (non-oscillatory) pole
+    int significant;      ///< 1: it takes part in the verdict: an oscillation with energy share >= 1e-3, at
+                          ///< least one damped period in the record, a trusted fit (real poles never: a
+                          ///< non-oscillatory departure is the divergence test's)
+} aeroserv_aeroelastic_mode;
+
 /** @brief The response of every structural mode and what it adds up to. @since 0.3 */
 typedef struct aeroserv_modal_response {
     size_t struct_size;                ///< set by the caller to sizeof; the library writes only fields inside it
@@ -245,6 +261,13 @@ typedef struct aeroserv_modal_response {
     double end_amplitude[AEROSERV_IDENTIFY_MAX_DOF]; ///< per degree of freedom: half peak-to-peak of q_j over the
                                                      ///< dominant mode's last cycle
     aeroserv_mode_response modes[AEROSERV_IDENTIFY_MAX_DOF]; ///< per mode, in the order of @p omega_modes
+    int n_poles;                       ///< aeroelastic modes of the whole record in @ref poles (0: the fit failed)
+    double pole_confidence;            ///< their fit: 1 - residual energy / energy
+    aeroserv_aeroelastic_mode poles[AEROSERV_IDENTIFY_MAX_POLES]; ///< by energy share at the end, largest first
+    int first_half_fitted;             ///< 1: the first half's fit has a significant pole
+    double first_half_zeta;            ///< the least stable significant pole of the first half's fit (largest
+                                       ///< growth rate -zeta omega)
+    double first_half_omega;           ///< its frequency
 } aeroserv_modal_response;
 
 /**
@@ -277,6 +300,30 @@ AEROSERV_API aeroserv_status aeroserv_identify_classify_modes(const double *q, s
                                                               const double *omega_modes, const double *shapes,
                                                               aeroserv_modal_response *out,
                                                               const aeroserv_identify_params *p);
+
+/**
+ * @brief The stability verdict of a modal classification: what a flutter search is told.
+ *
+ * A record classified DIVERGENCE is unstable. Otherwise, with aeroelastic modes
+ * (significant oscillatory poles of the whole record or of its first half): the
+ * least stable of them (the largest growth rate -zeta omega) decides, unstable when its
+ * damping ratio is below -1e-3 (within +-1e-3: a steady residual); a record that grew into a limit cycle is
+ * unstable by its first half. This is the verdict that tells a flap mode small in pitch, and
+ * that a record's mixture of modes does not fool (docs/identify.md, "The verdict").
+ * Without them, the dominant in-vacuo mode decides (aeroserv_modal_response::dominant):
+ * unstable when it grows (GROWING, DIVERGENCE) or has grown into a limit cycle (transient
+ * GROWING, end state LIMIT_CYCLE); stable when it decays, also into a small steady amplitude;
+ * NEUTRAL and UNKNOWN follow the sign of its damping (the first half's rate, else the last
+ * cycles').
+ * @param[in]  m        a result of aeroserv_identify_classify_modes().
+ * @param[out] unstable 1 unstable, 0 stable.
+ * @param[out] zeta     the deciding damping ratio, what a flutter search interpolates (may be NULL).
+ * @param[out] omega    its frequency, in the record's 1/time unit (may be NULL).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, or no valid dominant mode).
+ * @note Thread-safe. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m, int *unstable,
+                                                             double *zeta, double *omega);
 
 #ifdef __cplusplus
 }

@@ -77,13 +77,25 @@ typedef struct aeroserv_openloop_result {
     aeroserv_response_kind kind;        /**< decaying, growing, limit cycle, divergence, neutral, unknown */
     aeroserv_damping_estimate dominant; /**< dominant mode: zeta, omega in units of omega_alpha */
     double lco_amplitude;               /**< limit cycle: pitch amplitude, rad */
-    int unstable;                       /**< 1: growing, limit cycle or divergence; neutral and unknown follow the
-                                             sign of zeta (< 0: unstable) */
+    int unstable;                       /**< the verdict (see verdict): 1 unstable, 0 stable (since 0.3 from
+                                             every mode when @ref modal_classified, before from the pitch
+                                             history alone) */
     int modal_classified;               /**< 1 if @ref modal is set (since 0.3) */
     aeroserv_modal_response modal;      /**< every structural mode (in vacuo, aeroserv_structure_get_frequencies):
                                              aeroserv_identify_classify_modes() of the h/b, alpha (, beta)
                                              history, time in 1/omega_alpha; the transient and its end state
-                                             apart (since 0.3; the flutter search still reads kind) */
+                                             apart (since 0.3) */
+    int verdict_modal;                  /**< 1: the verdict is the modes' (modal.dominant decides), 0: the pitch
+                                             history's (kind, dominant) (since 0.3) */
+    aeroserv_response_kind verdict;     /**< the verdict in a word: with the modes
+                                             (aeroserv_identify_modal_verdict()), unstable: GROWING, LIMIT_CYCLE
+                                             (the modal classification's end state) or DIVERGENCE; stable:
+                                             DECAYING, or NEUTRAL when |verdict_zeta| <= 1e-3; without them
+                                             @ref kind (since 0.3) */
+    double verdict_zeta;                /**< the deciding damping ratio (the least stable aeroelastic mode's,
+                                             docs/identify.md "The verdict"); else dominant.zeta. What a flutter
+                                             search interpolates (since 0.3) */
+    double verdict_omega;               /**< its frequency, omega/omega_alpha (since 0.3) */
 } aeroserv_openloop_result;
 
 /** @brief Called by aeroserv_openloop_run() after every step; non-zero stops the run. */

@@ -274,12 +274,30 @@ aeroserv_status aeroserv_openloop_get_result(const aeroserv_openloop *r, aeroser
         free(q);
         free(y);
     }
-    switch (res.kind) {
-    case AEROSERV_RESPONSE_DECAYING: res.unstable = 0; break;
-    case AEROSERV_RESPONSE_GROWING:
-    case AEROSERV_RESPONSE_LIMIT_CYCLE:
-    case AEROSERV_RESPONSE_DIVERGENCE: res.unstable = 1; break;
-    default: res.unstable = res.dominant.zeta < 0 ? 1 : 0;
+    /* the verdict: every mode when they could be told apart (a flap mode small in pitch is
+     * seen in its own coordinate), else the pitch history (docs/identify.md, "Every mode") */
+    res.verdict = res.kind;
+    res.verdict_zeta = res.dominant.zeta;
+    res.verdict_omega = res.dominant.omega;
+    if (res.modal_classified &&
+        aeroserv_identify_modal_verdict(&res.modal, &res.unstable, &res.verdict_zeta, &res.verdict_omega) ==
+            AEROSERV_OK) {
+        res.verdict_modal = 1;
+        /* the verdict's word, consistent with it */
+        if (res.unstable)
+            res.verdict = res.modal.kind == AEROSERV_RESPONSE_DIVERGENCE    ? AEROSERV_RESPONSE_DIVERGENCE
+                          : res.modal.kind == AEROSERV_RESPONSE_LIMIT_CYCLE ? AEROSERV_RESPONSE_LIMIT_CYCLE
+                                                                            : AEROSERV_RESPONSE_GROWING;
+        else
+            res.verdict = fabs(res.verdict_zeta) <= 1e-3 ? AEROSERV_RESPONSE_NEUTRAL : AEROSERV_RESPONSE_DECAYING;
+    } else {
+        switch (res.kind) {
+        case AEROSERV_RESPONSE_DECAYING: res.unstable = 0; break;
+        case AEROSERV_RESPONSE_GROWING:
+        case AEROSERV_RESPONSE_LIMIT_CYCLE: /* the pitch classifier's cycles come from growth */
+        case AEROSERV_RESPONSE_DIVERGENCE: res.unstable = 1; break;
+        default: res.unstable = res.dominant.zeta < 0 ? 1 : 0;
+        }
     }
     memcpy(out, &res, out->struct_size < sizeof res ? out->struct_size : sizeof res);
     return AEROSERV_OK;

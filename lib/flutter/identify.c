@@ -24,6 +24,9 @@
 #define IDF_PENCIL_MIN_SAMPLES 64 /* shortest record the classifier lets the pencil judge */
 #define IDF_DIV_ACCEL 0.9      /* divergence: 2nd half of last quarter moves >= this x 1st */
 #define IDF_DRIFT_RATE 0.25    /* weak divergence: final drift rate >= this x average */
+#define IDF_AE_MODES 6          /* aeroelastic modes the multi-channel pencil is asked for */
+#define IDF_AE_SHARE 1e-3       /* energy share at the end for an aeroelastic mode to count in the verdict */
+#define IDF_VERDICT_ZETA 1e-3   /* the verdict's neutral band: the classifier's default zeta_tol */
 #define IDF_STRIDE_DIV 32      /* parabola stride: about 1/32 of a period (phase step pi/16) */
 
 /* ---- options ---------------------------------------------------------------------- */
@@ -344,10 +347,14 @@ aeroserv_status aeroserv_identify_log_decrement(const double *y, size_t n, doubl
 /* One mode of the pencil's model. */
 typedef struct idf_mode {
     aeroserv_damping_estimate est;
-    double amp_end;  /* amplitude at the last sample */
+    double amp_end;  /* amplitude at the last sample (all channels: the root sum of squares) */
+    double amp_end_ch[AEROSERV_IDENTIFY_MAX_DOF]; /* per channel (pencil_mc) */
     int real;        /* 1 for a real pole */
     int constant;    /* 1 for z = 1 (a constant offset) */
 } idf_mode;
+
+static aeroserv_status pencil_mc(aeroserv__err *e, const double *y, size_t n, size_t nch, double dt, int max_modes,
+                                 const aeroserv_identify_params *rp, idf_mode *modes, int *nm);
 
 /* Matrix pencil of y with at most 2 max_modes + 1 poles. Writes up to *nm modes (capacity
  * 2 max_modes + 1) in amplitude order and the model's confidence. */
@@ -355,13 +362,22 @@ static aeroserv_status pencil(aeroserv__err *e, const double *y, size_t n, doubl
                               int max_modes, const aeroserv_identify_params *rp, idf_mode *modes,
                               int *nm)
 {
+    return pencil_mc(e, y, n, 1, dt, max_modes, rp, modes, nm);
+}
+
+/* The same on nch channels at once (y: n x nch, row-major), poles common to all: the
+ * Hankel matrices of the channels stacked (the multi-channel matrix pencil), the amplitudes
+ * fitted per channel. */
+static aeroserv_status pencil_mc(aeroserv__err *e, const double *y, size_t n, size_t nch, double dt, int max_modes,
+                                 const aeroserv_identify_params *rp, idf_mode *modes, int *nm)
+{
     *nm = 0;
     size_t L = rp->pencil_l > 0 ? (size_t)rp->pencil_l : n / 3;
     if (rp->pencil_l == 0 && L > IDF_AUTO_L_MAX) L = IDF_AUTO_L_MAX;
     if (L < 2 || L > n - 2)
         return aeroserv__fail(e, AEROSERV_ERR_OUT_OF_RANGE,
                               "pencil_l: %zu outside 2..%zu for %zu samples", L, n - 2, n);
-    size_t C = L + 1, R = n - L, B = IDF_QR_BLOCK, ld = C + B;
+    size_t C = L + 1, R = (n - L) * nch, B = IDF_QR_BLOCK, ld = C + B;
     aeroserv_status st = AEROSERV_OK;
     double *W = aeroserv__malloc_array(ld * C, sizeof *W);
     double *Rt = aeroserv__calloc_array(C * C, sizeof *Rt);
@@ -382,7 +398,10 @@ static aeroserv_status pencil(aeroserv__err *e, const double *y, size_t n, doubl
         size_t b = R - r0 < B ? R - r0 : B, m = C + b;
         for (size_t j = 0; j < C; j++) {
             for (size_t i = 0; i < C; i++) W[i + j * ld] = i <= j ? Rt[i + j * C] : 0.0;
-            for (size_t i = 0; i < b; i++) W[C + i + j * ld] = y[r0 + i + j];
+            for (size_t i = 0; i < b; i++) { /* row g: channel g / (n - L), Hankel row g % (n - L) */
+                const size_t g = r0 + i, ch = g / (n - L), row = g % (n - L);
+                W[C + i + j * ld] = y[(row + j) * nch + ch];
+            }
         }
         lapack_int info = LAPACKE_dgeqrf(LAPACK_COL_MAJOR, (lapack_int)m, (lapack_int)C, W,
                                          (lapack_int)ld, tau);
@@ -420,7 +439,7 @@ static aeroserv_status pencil(aeroserv__err *e, const double *y, size_t n, doubl
     wr = aeroserv__malloc_array(M, sizeof *wr);
     wi = aeroserv__malloc_array(M, sizeof *wi);
     Z = aeroserv__malloc_array(n * M, sizeof *Z);
-    rhs = aeroserv__malloc_array(n, sizeof *rhs);
+    rhs = aeroserv__malloc_array(n * nch, sizeof *rhs);
     lz = aeroserv__malloc_array(M, sizeof *lz);
     if (!V1 || !V2 || !X || !wr || !wi || !Z || !rhs || !lz) {
         st = aeroserv__fail(e, AEROSERV_ERR_NO_MEMORY, "out of memory");
@@ -457,18 +476,20 @@ static aeroserv_status pencil(aeroserv__err *e, const double *y, size_t n, doubl
         for (size_t k = 0; k < n; k++) Z[k + j * n] = cexp((double)k * lz[j] - shift[j]);
     }
     double en = 0.0;
-    for (size_t k = 0; k < n; k++) {
-        rhs[k] = y[k];
-        en += y[k] * y[k];
-    }
-    info = LAPACKE_zgels(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)M, 1, Z,
+    for (size_t c = 0; c < nch; c++)
+        for (size_t k = 0; k < n; k++) {
+            rhs[k + c * n] = y[k * nch + c];
+            en += y[k * nch + c] * y[k * nch + c];
+        }
+    info = LAPACKE_zgels(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)M, (lapack_int)nch, Z,
                          (lapack_int)n, rhs, (lapack_int)n);
     if (info != 0) {
         st = aeroserv__fail(e, AEROSERV_ERR_LAPACK, "matrix pencil: zgels info %d", (int)info);
         goto done;
     }
     double res = 0.0;
-    for (size_t k = M; k < n; k++) res += creal(rhs[k] * conj(rhs[k]));
+    for (size_t c = 0; c < nch; c++)
+        for (size_t k = M; k < n; k++) res += creal(rhs[k + c * n] * conj(rhs[k + c * n]));
     double conf = fmax(0.0, fmin(1.0, 1.0 - res / en));
 
     int cnt = 0;
@@ -477,15 +498,20 @@ static aeroserv_status pencil(aeroserv__err *e, const double *y, size_t n, doubl
         idf_mode md;
         memset(&md, 0, sizeof md);
         double complex s = lz[j] / dt;
-        double ab = cabs(rhs[j]) * exp(-shift[j]); /* |b_j| at t = 0 */
+        double ab2 = 0.0, ge = (double)(n - 1) * creal(lz[j]);
+        for (size_t c = 0; c < nch; c++) {
+            double ab = cabs(rhs[j + c * n]) * exp(-shift[j]); /* |b_j| at t = 0 */
+            if (wi[j] != 0.0) ab *= 2.0;
+            ab2 += ab * ab;
+            if (c < AEROSERV_IDENTIFY_MAX_DOF) md.amp_end_ch[c] = ge > 700.0 ? DBL_MAX : ab * exp(ge);
+        }
         md.real = wi[j] == 0.0 && wr[j] > 0.0;
-        md.est.amplitude = wi[j] == 0.0 ? ab : 2.0 * ab;
+        md.est.amplitude = sqrt(ab2);
         md.est.omega = cabs(s);
         if (md.est.omega > 0.0)
             md.est.zeta = -creal(s) / md.est.omega;
         /* a real pole that changes by less than 0.1 % over the record is an offset */
         md.constant = md.real && fabs(creal(lz[j])) * (double)(n - 1) < 1e-3;
-        double ge = (double)(n - 1) * creal(lz[j]);
         md.amp_end = ge > 700.0 ? DBL_MAX : md.est.amplitude * exp(ge);
         md.est.confidence = conf;
         modes[cnt++] = md;
@@ -747,6 +773,62 @@ static double half_range(const double *x, size_t n, size_t stride, size_t off, s
     return hi > lo ? 0.5 * (hi - lo) : 0.0;
 }
 
+/* The aeroelastic modes of the modal coordinates eta (n x nd): the multi-channel pencil,
+ * each pole's energy at the end in the in-vacuo modal energy, which ones count. Returns
+ * the number written to poles (0 when the fit failed), *conf its confidence, and the least
+ * stable significant pole (largest growth rate -zeta omega) in *zmin, *wmin (unchanged when
+ * none; *zmin starts at INFINITY). */
+static int aeroelastic_poles(const double *eta, size_t n, size_t nd, double dt, const double *w,
+                             const aeroserv_identify_params *rp, aeroserv_aeroelastic_mode *poles, int cap,
+                             double *conf, double *zmin, double *wmin)
+{
+    idf_mode md[IDF_AE_MODES * 2 + 1];
+    int nm = 0;
+    aeroserv__err e2;
+    aeroserv__err_init(&e2, NULL, NULL);
+    if (n < IDF_PENCIL_MIN_SAMPLES || pencil_mc(&e2, eta, n, nd, dt, IDF_AE_MODES, rp, md, &nm) != AEROSERV_OK)
+        return 0;
+    double emax = 0.0, esum = 0.0, en[IDF_AE_MODES * 2 + 1];
+    for (size_t k = 0; k < n * nd; k++) emax = fmax(emax, fabs(eta[k]));
+    for (int i = 0; i < nm; i++) {
+        en[i] = 0.0;
+        if (md[i].constant || md[i].est.amplitude > IDF_MODE_AMP_MAX * emax * sqrt((double)nd)) continue;
+        for (size_t j = 0; j < nd; j++) en[i] += 0.5 * w[j] * w[j] * md[i].amp_end_ch[j] * md[i].amp_end_ch[j];
+        esum += en[i];
+    }
+    const double tspan = (double)(n - 1) * dt;
+    int cnt = 0;
+    for (int i = 0; i < nm && esum > 0.0; i++) {
+        if (en[i] <= 0.0) continue;
+        aeroserv_aeroelastic_mode m;
+        m.real = md[i].real || md[i].est.omega == 0.0;
+        m.omega = md[i].est.omega;
+        m.zeta = md[i].est.zeta;
+        if (m.real) m.zeta = md[i].est.zeta >= 0.0 ? 1.0 : -1.0;
+        m.energy_share = en[i] / esum;
+        /* oscillatory poles only: a short record's fit soaks up nonlinearity and noise in
+         * slow real poles, so a non-oscillatory departure is left to the divergence test */
+        m.significant = !m.real && m.energy_share >= IDF_AE_SHARE && pencil_spans(&md[i], tspan) &&
+                        md[i].est.confidence >= IDF_PENCIL_CONF;
+        /* the least stable: the largest growth rate -zeta omega (a real pole's is its rate), so
+         * that a slow real pole does not outrank a growing oscillation by its zeta of -1 */
+        if (m.significant && (!isfinite(*zmin) || -m.zeta * m.omega > -*zmin * *wmin)) {
+            *zmin = m.zeta;
+            *wmin = m.omega;
+        }
+        /* insert by energy share, largest first */
+        int j = cnt < cap ? cnt++ : cap - 1;
+        if (j == cap - 1 && cnt == cap && poles[j].energy_share >= m.energy_share) continue;
+        while (j > 0 && poles[j - 1].energy_share < m.energy_share) {
+            poles[j] = poles[j - 1];
+            j--;
+        }
+        poles[j] = m;
+    }
+    *conf = nm > 0 ? md[0].est.confidence : 0.0;
+    return cnt;
+}
+
 aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int n_dof, double dt,
                                                  const double *omega_modes, const double *shapes,
                                                  aeroserv_modal_response *out, const aeroserv_identify_params *p)
@@ -873,8 +955,72 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
     res.transient = d->transient;
     res.end_state = d->end_state;
     for (size_t j = 0; j < nd; j++) res.end_amplitude[j] = half_range(q, n, nd, j, last_k0[dom_i]);
+    /* the aeroelastic modes: the poles of all modal coordinates together, over the whole
+     * record and over its first half (where a limit cycle still grows) */
+    {
+        double zmin = INFINITY, wmin = 0.0, conf = 0.0;
+        res.n_poles = aeroelastic_poles(eta, n, nd, dt, omega_modes, &rp, res.poles, AEROSERV_IDENTIFY_MAX_POLES,
+                                        &conf, &zmin, &wmin);
+        res.pole_confidence = conf;
+        aeroserv_aeroelastic_mode half[AEROSERV_IDENTIFY_MAX_POLES];
+        double zh = INFINITY, wh = 0.0, ch = 0.0;
+        if (aeroelastic_poles(eta, n / 2, nd, dt, omega_modes, &rp, half, AEROSERV_IDENTIFY_MAX_POLES, &ch, &zh,
+                              &wh) > 0 &&
+            isfinite(zh)) {
+            res.first_half_fitted = 1;
+            res.first_half_zeta = zh;
+            res.first_half_omega = wh;
+        }
+    }
     free(y);
     free(eta);
     memcpy(out, &res, out->struct_size < sizeof res ? out->struct_size : sizeof res);
+    return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m, int *unstable, double *zeta,
+                                                double *omega)
+{
+    if (!m || !unstable || m->n_modes < 1 || m->n_modes > AEROSERV_IDENTIFY_MAX_DOF || m->dominant < 0 ||
+        m->dominant >= m->n_modes)
+        return AEROSERV_ERR_INVALID_ARG;
+    const aeroserv_mode_response *d = &m->modes[m->dominant];
+    const int fitted = d->transient == AEROSERV_RESPONSE_GROWING || d->transient == AEROSERV_RESPONSE_DECAYING ||
+                       d->transient == AEROSERV_RESPONSE_NEUTRAL;
+    if (m->kind == AEROSERV_RESPONSE_DIVERGENCE) { /* a non-oscillatory departure */
+        *unstable = 1;
+        if (zeta) *zeta = fitted ? d->zeta_transient : d->zeta_end;
+        if (omega) *omega = d->omega;
+        return AEROSERV_OK;
+    }
+    /* the aeroelastic modes: the least stable significant one, whole record or first half */
+    double zp = INFINITY, wp = 0.0; /* the largest growth rate -zeta omega decides */
+    for (int i = 0; i < m->n_poles && i < AEROSERV_IDENTIFY_MAX_POLES; i++)
+        if (m->poles[i].significant && (!isfinite(zp) || -m->poles[i].zeta * m->poles[i].omega > -zp * wp)) {
+            zp = m->poles[i].zeta;
+            wp = m->poles[i].omega;
+        }
+    if (m->first_half_fitted && (!isfinite(zp) || -m->first_half_zeta * m->first_half_omega > -zp * wp)) {
+        zp = m->first_half_zeta;
+        wp = m->first_half_omega;
+    }
+    if (isfinite(zp)) {
+        *unstable = zp < -IDF_VERDICT_ZETA; /* a steady residual (|zeta| within it) is not flutter */
+        if (zeta) *zeta = zp;
+        if (omega) *omega = wp;
+        return AEROSERV_OK;
+    }
+    const double z = fitted ? d->zeta_transient : d->zeta_end;
+    switch (m->kind) {
+    case AEROSERV_RESPONSE_DECAYING: *unstable = 0; break;
+    case AEROSERV_RESPONSE_GROWING:
+    case AEROSERV_RESPONSE_DIVERGENCE: *unstable = 1; break;
+    case AEROSERV_RESPONSE_LIMIT_CYCLE: /* reached by growth: flutter; by decay: a stable residual */
+        *unstable = d->transient == AEROSERV_RESPONSE_GROWING ? 1 : d->transient == AEROSERV_RESPONSE_DECAYING ? 0 : z < 0;
+        break;
+    default: *unstable = z < 0;
+    }
+    if (zeta) *zeta = z;
+    if (omega) *omega = d->omega;
     return AEROSERV_OK;
 }

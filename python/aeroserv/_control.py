@@ -380,15 +380,19 @@ class OpenLoop(_Run):
                         "aeroserv_openloop_row")
 
     def result(self):
-        """steps, inner_total, unconverged, kind (a word), zeta and omega of the dominant mode,
-        lco_amplitude, unstable, and the modal classification (every degree of freedom)."""
+        """steps, inner_total, unconverged; the pitch history's kind (a word), zeta, omega and
+        lco_amplitude; the modal classification (every degree of freedom); and the verdict
+        (unstable, from the modes when they could be told apart: verdict, verdict_zeta,
+        verdict_omega, verdict_modal)."""
         r = ffi.new("aeroserv_openloop_result *")
         r.struct_size = ffi.sizeof("aeroserv_openloop_result")
         self._check(lib.aeroserv_openloop_get_result(self._p(), r))
         d = {"steps": r.steps, "inner_total": r.inner_total, "unconverged": r.unconverged,
              "classified": bool(r.classified), "kind": RESPONSE.get(r.kind, "unknown"), "kind_code": int(r.kind),
              "zeta": r.dominant.zeta, "omega": r.dominant.omega, "lco_amplitude": r.lco_amplitude,
-             "unstable": bool(r.unstable)}
+             "unstable": bool(r.unstable), "verdict": RESPONSE.get(r.verdict, "unknown"),
+             "verdict_code": int(r.verdict), "verdict_zeta": r.verdict_zeta, "verdict_omega": r.verdict_omega,
+             "verdict_modal": bool(r.verdict_modal)}
         if r.modal_classified:
             m = r.modal
             d["modal"] = {"kind": RESPONSE.get(m.kind), "transient": RESPONSE.get(m.transient),
@@ -401,7 +405,8 @@ class FlutterSearch(Handle):
     """The flutter-boundary search (a bracket refined by the Illinois false position): ask
     ``next()`` for a reduced velocity, answer with ``feed(u, unstable, kind, zeta, omega)``, until
     ``next()`` is None; then ``result()``. ``search(run_at)`` does the loop for a function
-    ``run_at(u)`` that returns an OpenLoop result (a dict with unstable, kind_code, zeta, omega)."""
+    ``run_at(u)`` that returns an OpenLoop result (a dict with unstable and verdict_code,
+    verdict_zeta, verdict_omega, or kind_code, zeta, omega)."""
 
     _destroy = "aeroserv_flutter_search_destroy"
     _last_error = "aeroserv_flutter_search_last_error"
@@ -428,8 +433,9 @@ class FlutterSearch(Handle):
                 return self.result()
             try:
                 r = run_at(u)
-                self.feed(u, 1 if r["unstable"] else 0, r.get("kind_code", lib.AEROSERV_RESPONSE_UNKNOWN),
-                          r.get("zeta", 0.0), r.get("omega", 0.0))
+                self.feed(u, 1 if r["unstable"] else 0,
+                          r.get("verdict_code", r.get("kind_code", lib.AEROSERV_RESPONSE_UNKNOWN)),
+                          r.get("verdict_zeta", r.get("zeta", 0.0)), r.get("verdict_omega", r.get("omega", 0.0)))
             except AeroservError:
                 self.feed(u, -1)
 

@@ -553,6 +553,21 @@ static void test_modes_small_in_pitch(void **state)
     assert_int_equal(r.kind, AEROSERV_RESPONSE_GROWING);
     assert_int_equal(r.end_state, AEROSERV_RESPONSE_GROWING);
     assert_true(fabs(r.modes[0].energy_share + r.modes[1].energy_share - 1) < 1e-12);
+    /* the verdict a flutter search gets: unstable, at the growing mode's rate and frequency */
+    int unstable = -1;
+    double vz = 0, vw = 0;
+    assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, &vw), AEROSERV_OK);
+    assert_int_equal(unstable, 1);
+    assert_true(fabs(vz + 0.01) < 2e-3 && fabs(vw - 1.3) < 0.01);
+    /* the aeroelastic modes: both poles, each with its rate and frequency */
+    assert_true(r.n_poles >= 2 && r.pole_confidence > 0.99);
+    int seen = 0;
+    for (int i = 0; i < r.n_poles; i++) {
+        if (!r.poles[i].significant) continue;
+        if (fabs(r.poles[i].omega - 0.5) < 1e-3 && fabs(r.poles[i].zeta - 0.02) < 1e-4) seen |= 1;
+        if (fabs(r.poles[i].omega - 1.3) < 1e-3 && fabs(r.poles[i].zeta + 0.01) < 1e-4) seen |= 2;
+    }
+    assert_int_equal(seen, 3);
     /* the same signal with the modes listed the other way round: the same answer */
     const double phis[4] = {1.0, 1.0, 0.01, 0.5}, ws[2] = {1.3, 0.5};
     assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, ws, phis, &r, NULL), AEROSERV_OK);
@@ -560,6 +575,53 @@ static void test_modes_small_in_pitch(void **state)
     assert_int_equal(r.kind, AEROSERV_RESPONSE_GROWING);
     free(q);
     free(pitch);
+}
+
+/* Two aeroelastic modes that each mix both in-vacuo coordinates (as a coupled flutter mode
+ * does): a large one decaying (zeta 0.04, omega 0.35) and a small one at 1.5 % of its
+ * amplitude, growing (zeta -0.01, omega 1.6), then the same with the small one decaying
+ * (zeta +0.01). In-vacuo coordinates carry both frequencies; the poles of all coordinates
+ * together tell them apart, and the verdict follows the small mode's sign. */
+static void test_modes_mixed_aeroelastic(void **state)
+{
+    (void)state;
+    const size_t n = 512;
+    const double dt = 8 * 2 * MT_PI / 512.0, w[2] = {0.35, 1.6}, amp[2] = {1.0, 0.015};
+    const double phi[4] = {1.0, 0.0, 0.0, 1.0}; /* in-vacuo coordinates = the record's */
+    const double mix[2][2] = {{1.0, 0.6}, {0.7, 1.0}}; /* aeroelastic mode j in coordinate i: mix[i][j] */
+    double *q = malloc(2 * n * sizeof *q);
+    assert_non_null(q);
+    for (int sign = -1; sign <= 1; sign += 2) {
+        const double z[2] = {0.04, 0.01 * sign};
+        for (size_t k = 0; k < n; k++) {
+            const double t = (double)k * dt;
+            for (int i = 0; i < 2; i++) {
+                q[2 * k + (size_t)i] = 0;
+                for (int j = 0; j < 2; j++)
+                    q[2 * k + (size_t)i] += mix[i][j] * amp[j] * exp(-z[j] * w[j] * t) *
+                                            cos(w[j] * sqrt(1 - z[j] * z[j]) * t + 0.3 * j);
+            }
+        }
+        aeroserv_modal_response r;
+        r.struct_size = sizeof r;
+        const double wv[2] = {0.3, 1.5};
+        assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, wv, phi, &r, NULL), AEROSERV_OK);
+        int unstable = -1;
+        double vz = 0, vw = 0;
+        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, &vw), AEROSERV_OK);
+        printf("mixed modes, small one zeta %+.3f: %d poles (confidence %.4f), verdict %d at zeta %+.5f omega %.4f\n",
+               z[1], r.n_poles, r.pole_confidence, unstable, vz, vw);
+        for (int i = 0; i < r.n_poles; i++)
+            printf("    pole omega %.4f zeta %+.5f share %.2e%s\n", r.poles[i].omega, r.poles[i].zeta,
+                   r.poles[i].energy_share, r.poles[i].significant ? " (counts)" : "");
+        assert_int_equal(unstable, sign < 0 ? 1 : 0);
+        if (sign < 0) {
+            assert_true(fabs(vz + 0.01) < 2e-4 && fabs(vw - 1.6) < 2e-3);
+        } else {
+            assert_true(fabs(vz - 0.01) < 2e-4 || fabs(vz - 0.04) < 2e-4);
+        }
+    }
+    free(q);
 }
 
 /* A single mode growing at zeta -0.05 into a limit cycle of amplitude 1 (a logistic
@@ -591,6 +653,31 @@ static void test_modes_transient_and_end(void **state)
         assert_int_equal(r.end_state, AEROSERV_RESPONSE_LIMIT_CYCLE);
         assert_int_equal(r.kind, AEROSERV_RESPONSE_LIMIT_CYCLE);
         assert_true(fabs(r.end_amplitude[0] - 1) < 0.03);
+        int unstable = -1;
+        double vz = 0;
+        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, NULL), AEROSERV_OK);
+        assert_int_equal(unstable, 1); /* grown into a limit cycle: flutter */
+        assert_true(vz < 0);
+    }
+    /* a mode decaying at zeta 0.05 into a small steady residual (a tenth of its start): the
+     * end state is a limit cycle, but one reached by decay: stable */
+    for (size_t k = 0; k < n; k++) {
+        const double t = (double)k * dt;
+        y[k] = (0.1 + 0.9 * exp(-0.05 * t)) * cos(w * t);
+    }
+    assert_int_equal(aeroserv_identify_classify_modes(y, n, 1, dt, &w, &shape, &r, NULL), AEROSERV_OK);
+    printf("decay to a residual: kind %d, transient %d (zeta %.4f), end %d\n", r.kind, r.transient,
+           r.modes[0].zeta_transient, r.end_state);
+    assert_int_equal(r.transient, AEROSERV_RESPONSE_DECAYING);
+    {
+        int unstable = -1;
+        double vz = 0;
+        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, NULL), AEROSERV_OK);
+        assert_int_equal(unstable, 0);
+        assert_true(fabs(vz) < 1e-3); /* the residual, steady: neutral, not flutter */
+        r.dominant = 5; /* not a mode of the record */
+        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, NULL), AEROSERV_ERR_INVALID_ARG);
+        assert_int_equal(aeroserv_identify_modal_verdict(NULL, &unstable, &vz, NULL), AEROSERV_ERR_INVALID_ARG);
     }
     for (size_t k = 0; k < n; k++) y[k] = exp(-0.01 * (double)k * dt) * cos((double)k * dt);
     assert_int_equal(aeroserv_identify_classify_modes(y, n, 1, dt, &one, &shape, &r, NULL), AEROSERV_OK);
@@ -630,6 +717,7 @@ int main(void)
         cmocka_unit_test(test_too_short),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_modes_small_in_pitch),
+        cmocka_unit_test(test_modes_mixed_aeroelastic),
         cmocka_unit_test(test_modes_transient_and_end),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
