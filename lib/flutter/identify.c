@@ -26,7 +26,6 @@
 #define IDF_DRIFT_RATE 0.25    /* weak divergence: final drift rate >= this x average */
 #define IDF_AE_MODES 6          /* aeroelastic modes the multi-channel pencil is asked for */
 #define IDF_AE_SHARE 1e-3       /* energy share at the end for an aeroelastic mode to count in the verdict */
-#define IDF_VERDICT_ZETA 1e-3   /* the verdict's neutral band: the classifier's default zeta_tol */
 #define IDF_STRIDE_DIV 32      /* parabola stride: about 1/32 of a period (phase step pi/16) */
 
 /* ---- options ---------------------------------------------------------------------- */
@@ -1005,7 +1004,7 @@ aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m
         wp = m->first_half_omega;
     }
     if (isfinite(zp)) {
-        *unstable = zp < -IDF_VERDICT_ZETA; /* a steady residual (|zeta| within it) is not flutter */
+        *unstable = zp < 0.0; /* the sign, so that a search brackets zeta = 0 itself */
         if (zeta) *zeta = zp;
         if (omega) *omega = wp;
         return AEROSERV_OK;

@@ -401,6 +401,92 @@ class OpenLoop(_Run):
         return d
 
 
+class Forced(_Run):
+    """A prescribed motion (pitch, plunge, flap: ``omega``, ``alpha0``, ``alpha1``, ...) of the
+    airfoil through the flow, with the first harmonics of the loads per cycle:
+    ``Forced(flow, deformer, omega=..., alpha1=...)`` or ``Forced.from_case(case)`` (the run
+    of ``aeroserv forced CASE``, e.g. cases/naca0012_ct5.ini)."""
+
+    _destroy = "aeroserv_forced_destroy"
+    _last_error = "aeroserv_forced_last_error"
+
+    def __init__(self, flow, deformer, params_=None, **kwargs):
+        p = params("forced", params_, flow=flow, deformer=deformer, **kwargs)
+        err = ErrorText(p.c)
+        out = ffi.new("aeroserv_forced **")
+        st = lib.aeroserv_forced_create(p.c, out)
+        if st != lib.AEROSERV_OK:
+            raise error(st, text(err.buf), text(err.field[0]))
+        super().__init__(out[0], [flow, deformer])
+        self.flow, self.deformer = flow, deformer
+        self.cycles = int(p.cycles)
+
+    @classmethod
+    def from_case(cls, case, overrides=None):
+        """Mesh, flow and deformer of [flow] and [motion], the run, and the steady start when
+        [motion] start = steady (at the motion's starting position)."""
+        case = _as_case(case, overrides)
+        mesh = case.mesh()
+        flow = Flow(mesh, case.flow_params(aeroelastic=False))
+        deformer = Deformer(mesh, case.deformer_params(aeroelastic=False))
+        try:
+            run = cls(flow, deformer, case.forced_params())
+        except AeroservError as e:
+            raise case.refusal("forced", e) from None
+        if case.get("motion.start") == "steady":
+            flow.solve_steady(case.steady_params())
+        run.mesh = mesh
+        return run
+
+    def step(self):
+        self._check(lib.aeroserv_forced_step(self._p()))
+
+    def run(self, callback=None):
+        """Run to the end; ``callback(run, step)`` may return True to stop. Returns cycles()."""
+        cb, box = self._callback("aeroserv_forced_step_fn", callback)
+        st = lib.aeroserv_forced_run(self._p(), cb, ffi.NULL)
+        if box and box["error"] is not None:
+            raise box["error"]
+        self._check(st)
+        return self.harmonics()
+
+    @property
+    def dt(self):
+        return lib.aeroserv_forced_get_dt(self._p())
+
+    @property
+    def steps_per_cycle(self):
+        return int(lib.aeroserv_forced_get_steps_per_cycle(self._p()))
+
+    @property
+    def unconverged(self):
+        """Dual-time steps whose inner iterations stopped at their cap."""
+        return int(lib.aeroserv_forced_get_unconverged(self._p()))
+
+    def history(self):
+        """Rows 1..steps (t, alpha, h, beta, cl, cd, cm, ch) as a dict of NumPy arrays."""
+        n = lib.aeroserv_forced_get_step_count(self._p())
+        return _records(lambda i, rec: self._check(lib.aeroserv_forced_get_row(self._p(), i + 1, rec)), n,
+                        "aeroserv_forced_row")
+
+    def harmonics(self):
+        """Per complete cycle: {"cycle", "reference", "cl", "cm", "ch"} with each load's first
+        harmonic (mean, amplitude, phase in radians against the motion)."""
+        out = []
+        spc = self.steps_per_cycle
+        done = lib.aeroserv_forced_get_step_count(self._p()) // spc if spc > 0 else 0
+        for k in range(done):
+            c = ffi.new("aeroserv_forced_cycle *")
+            c.struct_size = ffi.sizeof("aeroserv_forced_cycle")
+            self._check(lib.aeroserv_forced_get_cycle(self._p(), k, c))
+            h = {"cycle": c.cycle, "reference": c.reference}
+            for name in ("cl", "cm", "ch"):
+                x = getattr(c, name)
+                h[name] = {"mean": x.mean, "amplitude": x.amplitude, "phase": x.phase}
+            out.append(h)
+        return out
+
+
 class FlutterSearch(Handle):
     """The flutter-boundary search (a bracket refined by the Illinois false position): ask
     ``next()`` for a reduced velocity, answer with ``feed(u, unstable, kind, zeta, omega)``, until

@@ -168,6 +168,23 @@ def test_open_loop_from_a_case():
     assert case.openloop_params().qdot0[0] == pytest.approx(2 * case["openloop.hdot0"] * run.omega_alpha)
 
 
+def test_forced_pitch_oscillation():
+    """AGARD CT5's motion on a coarse mesh, one cycle of 24 steps: the lift follows the pitch."""
+    case = aeroserv.Case(os.path.join(SRC, "cases", "naca0012_ct5.ini"),
+                         dict(COARSE, **{"motion.cycles": 1, "motion.steps_per_cycle": 24, "steady.orders": 3,
+                                         "motion.dual_max_inner": 20}))
+    run = aeroserv.Forced.from_case(case)
+    cyc = run.run()
+    h = run.history()
+    assert run.steps_per_cycle == 24 and len(h["t"]) == 24 and len(cyc) == 1
+    k, mach = case["motion.k"], case["flow.mach"]
+    assert h["t"][-1] == pytest.approx(2 * math.pi / (2 * k * mach), rel=1e-12)  # omega = 2 k M
+    assert np.max(h["alpha"]) == pytest.approx((0.016 + 2.51) * DEG, rel=0.01)
+    cl = cyc[0]["cl"]
+    assert 0.1 < cl["amplitude"] < 0.6 and abs(cl["mean"]) < 0.05  # lift slope about 2 pi / beta per rad
+    assert run.unconverged >= 0
+
+
 def test_flutter_search_brackets_a_boundary():
     s = aeroserv.FlutterSearch(u_low=1.0, u_high=4.0, tolerance=1e-3)
 
