@@ -371,6 +371,22 @@ AEROSERV_API aeroserv_status aeroserv_flow_get_state(const aeroserv_flow *flow, 
                                                      double *my, double *e, size_t n);
 
 /**
+ * @brief The flow's own arrays, no copy: the conservative state (rho, rho u, rho v, rho E)
+ *        and the current grid (x, y), SoA, *n values each.
+ *
+ * The arrays are allocated once at create and stepped in place, so the pointers stay valid
+ * and show the current values for the life of the flow (what the Python package's
+ * `Flow.state_view()` wraps as read-only NumPy arrays). Read them only while no call on
+ * the flow runs; write them never (aeroserv_flow_set_state() and set_grid() check what they
+ * take). Any output may be NULL.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL @p flow).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_flow_get_views(const aeroserv_flow *flow, const double **rho, const double **mx,
+                                                     const double **my, const double **e, const double **x,
+                                                     const double **y, size_t *n);
+
+/**
  * @brief RMS of the density residual R/V of the current state and grid (a steady-state
  *        measure; zero for uniform flow on any grid with the far-field condition).
  * @since 0.1

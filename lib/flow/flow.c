@@ -789,6 +789,20 @@ aeroserv_status aeroserv_flow_get_state(const aeroserv_flow *f, double *rho, dou
     return AEROSERV_OK;
 }
 
+aeroserv_status aeroserv_flow_get_views(const aeroserv_flow *f, const double **rho, const double **mx,
+                                        const double **my, const double **e, const double **x, const double **y,
+                                        size_t *n)
+{
+    if (!f) return AEROSERV_ERR_INVALID_ARG;
+    const double **dst[AEROSERV__NV] = {rho, mx, my, e};
+    for (int c = 0; c < AEROSERV__NV; c++)
+        if (dst[c]) *dst[c] = f->w[c];
+    if (x) *x = f->x;
+    if (y) *y = f->y;
+    if (n) *n = f->nn;
+    return AEROSERV_OK;
+}
+
 aeroserv_status aeroserv_flow_write_vtu(aeroserv_flow *f, const char *path)
 {
     if (!f || !path) return AEROSERV_ERR_INVALID_ARG;

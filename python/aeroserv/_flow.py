@@ -1,4 +1,6 @@
 """The Euler flow, the mesh deformer, the typical section and the coupled system."""
+import weakref
+
 import numpy as np
 
 from ._lib import ErrorText, Handle, Params, dptr, error, ffi, lib, params, text
@@ -37,6 +39,7 @@ class Flow(Handle):
         p = params("flow", params_, mesh=mesh, **kwargs)
         super().__init__(_create("flow", lib.aeroserv_flow_create, p, "aeroserv_flow"), [mesh])
         self.mesh = mesh
+        self._views_alive = weakref.WeakSet()
 
     def _check(self, status):
         if status != lib.AEROSERV_OK:
@@ -123,6 +126,38 @@ class Flow(Handle):
         w = np.empty((4, n))
         self._check(lib.aeroserv_flow_get_state(self._p(), dptr(w[0]), dptr(w[1]), dptr(w[2]), dptr(w[3]), n))
         return w
+
+    def state_view(self):
+        """The flow's own state arrays as read-only NumPy views, no copy: (rho, rho u, rho v,
+        rho E). They follow the flow as it steps (the library steps them in place) and keep
+        the flow alive; read them between calls, copy what must not change."""
+        return self._views()[:4]
+
+    def grid_view(self):
+        """The current grid (x, y) as read-only NumPy views of the flow's arrays, no copy."""
+        return self._views()[4:]
+
+    def _views(self):
+        ptrs = [ffi.new("const double **") for _ in range(6)]
+        n = ffi.new("size_t *")
+        self._check(lib.aeroserv_flow_get_views(self._p(), *ptrs, n))
+        out = []
+        for p in ptrs:
+            # a pointer whose (empty) destructor holds the flow: the array's buffer keeps it,
+            # so the flow outlives every view of its memory
+            keep = ffi.gc(p[0], lambda _, flow=self: None)
+            self._views_alive.add(keep)
+            a = np.frombuffer(ffi.buffer(keep, n[0] * 8), dtype=np.float64)
+            a.flags.writeable = False
+            out.append(a)
+        return tuple(out)
+
+    def close(self):
+        if self._ptr is not None and len(self._views_alive):
+            from ._lib import AeroservError
+            raise AeroservError(lib.AEROSERV_ERR_STATE, "Flow: %d views of its arrays are alive (del them first)"
+                                % len(self._views_alive))
+        super().close()
 
     def set_state(self, w):
         w = np.ascontiguousarray(w, dtype=np.float64)

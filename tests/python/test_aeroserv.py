@@ -53,6 +53,23 @@ def test_two_flow_steps_on_a_coarse_mesh(coarse):
     assert flow.field("mach", out=out) is out
 
 
+def test_state_views_are_the_flows_memory(coarse):
+    flow = aeroserv.Flow(coarse, mach=0.6)
+    rho, mx, my, e = flow.state_view()
+    x, y = flow.grid_view()
+    assert not rho.flags.writeable and rho.shape == (coarse.n_nodes,)
+    np.testing.assert_array_equal(np.stack([rho, mx, my, e]), flow.state())
+    flow.step_dual(0.1, max_inner=5, orders=1)
+    np.testing.assert_array_equal(rho, flow.state()[0])  # a view, stepped in place: no copy
+    np.testing.assert_array_equal(x, flow.grid()[0])
+    with pytest.raises(aeroserv.AeroservError, match="views of its arrays are alive"):
+        flow.close()
+    del flow
+    gc.collect()
+    assert np.isfinite(rho).all()  # the views keep the flow alive
+    del rho, mx, my, e, x, y
+
+
 def test_mesh_arrays(coarse, tmp_path):
     x, y = coarse.coords()
     t, nodes = coarse.cells()

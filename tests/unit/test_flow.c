@@ -227,6 +227,23 @@ static void test_symmetry(void **state)
     assert_true(fabs(L.cl) < 1e-10);
     assert_true(fabs(L.cm) < 1e-10);
     assert_true(L.cd > 0);
+    /* the views are the flow's own arrays: equal to the copies, the same pointers after a step */
+    const double *v[6];
+    size_t nv = 0;
+    assert_int_equal(aeroserv_flow_get_views(f, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &nv), AEROSERV_OK);
+    const size_t n = aeroserv_flow_get_n_nodes(f);
+    assert_int_equal(nv, n);
+    double *w = malloc(6 * n * sizeof *w);
+    assert_non_null(w);
+    assert_int_equal(aeroserv_flow_get_state(f, w, w + n, w + 2 * n, w + 3 * n, n), AEROSERV_OK);
+    assert_int_equal(aeroserv_flow_get_grid(f, w + 4 * n, w + 5 * n, n), AEROSERV_OK);
+    for (int c = 0; c < 6; c++) assert_memory_equal(v[c], w + (size_t)c * n, n * sizeof *w);
+    assert_int_equal(aeroserv_flow_step(f, 1e-3, NULL, NULL), AEROSERV_OK);
+    const double *r2 = NULL;
+    assert_int_equal(aeroserv_flow_get_views(f, &r2, NULL, NULL, NULL, NULL, NULL, NULL), AEROSERV_OK);
+    assert_ptr_equal(r2, v[0]);
+    assert_int_equal(aeroserv_flow_get_views(NULL, &r2, NULL, NULL, NULL, NULL, NULL, NULL), AEROSERV_ERR_INVALID_ARG);
+    free(w);
     aeroserv_flow_destroy(f);
     aeroserv_mesh_destroy(m);
 }
