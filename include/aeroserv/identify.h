@@ -305,10 +305,10 @@ AEROSERV_API aeroserv_status aeroserv_identify_classify_modes(const double *q, s
  * @brief The stability verdict of a modal classification: what a flutter search is told.
  *
  * A record classified DIVERGENCE is unstable. Otherwise, with aeroelastic modes
- * (significant oscillatory poles of the whole record or of its first half): the
- * least stable of them (the largest growth rate -zeta omega) decides, unstable when its
- * damping ratio is negative (the sign, so that a search brackets zeta = 0); a record that grew into a limit cycle is
- * unstable by its first half. This is the verdict that tells a flap mode small in pitch, and
+ * (significant oscillatory poles): the least stable of the whole record's (the largest
+ * growth rate -zeta omega) decides, unstable when its damping ratio is negative (the sign,
+ * so that a search brackets zeta = 0); when the whole record shows no growth but its first
+ * half does (a limit cycle reached by growth), the first half's decides. This is the verdict that tells a flap mode small in pitch, and
  * that a record's mixture of modes does not fool (docs/identify.md, "The verdict").
  * Without them, the dominant in-vacuo mode decides (aeroserv_modal_response::dominant):
  * unstable when it grows (GROWING, DIVERGENCE) or has grown into a limit cycle (transient

@@ -999,7 +999,9 @@ aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m
             zp = m->poles[i].zeta;
             wp = m->poles[i].omega;
         }
-    if (m->first_half_fitted && (!isfinite(zp) || -m->first_half_zeta * m->first_half_omega > -zp * wp)) {
+    /* the whole record decides; its first half only when it grew there and the whole record
+     * shows no growth (a limit cycle reached by growth): a half-length fit is the noisier one */
+    if (m->first_half_fitted && m->first_half_zeta < 0.0 && !(isfinite(zp) && zp < 0.0)) {
         zp = m->first_half_zeta;
         wp = m->first_half_omega;
     }
