@@ -133,6 +133,9 @@ static int make_signature(fl_ctx *x)
         app_error("flutter: cannot sign the case");
         return -1;
     }
+    /* and the verdict rule, so that runs judged by another one are not reused on resume:
+     * 2 = every mode decides (docs/identify.md, "The verdict"; 1, the pitch history, before) */
+    h = (h ^ 2u) * 0x100000001b3ULL;
     snprintf(x->sig, sizeof x->sig, "%016llx", (unsigned long long)h);
     return 0;
 }
