@@ -268,6 +268,8 @@ typedef struct aeroserv_modal_response {
     double first_half_zeta;            ///< the least stable significant pole of the first half's fit (largest
                                        ///< growth rate -zeta omega)
     double first_half_omega;           ///< its frequency
+    int divergence;                    ///< 1: a coordinate of the record (h/b, alpha, beta as given) departs
+                                       ///< without oscillating (aeroserv_identify_classify(): DIVERGENCE)
 } aeroserv_modal_response;
 
 /**
@@ -304,7 +306,10 @@ AEROSERV_API aeroserv_status aeroserv_identify_classify_modes(const double *q, s
 /**
  * @brief The stability verdict of a modal classification: what a flutter search is told.
  *
- * A record classified DIVERGENCE is unstable. Otherwise, with aeroelastic modes
+ * A record with a coordinate that diverges (@ref aeroserv_modal_response::divergence) is
+ * unstable: at the least stable growing aeroelastic mode when there is one (a flutter that
+ * departs), else with zeta = -1 and omega = 0 (a static divergence, as a flutter search
+ * takes it). Otherwise, with aeroelastic modes
  * (significant oscillatory poles): the least stable of the whole record's (the largest
  * growth rate -zeta omega) decides, unstable when its damping ratio is negative (the sign,
  * so that a search brackets zeta = 0); when the whole record shows no growth but its first

@@ -954,6 +954,19 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
     res.transient = d->transient;
     res.end_state = d->end_state;
     for (size_t j = 0; j < nd; j++) res.end_amplitude[j] = half_range(q, n, nd, j, last_k0[dom_i]);
+    /* a departure without oscillation, judged in the record's own coordinates (an in-vacuo
+     * coordinate mixes frequencies and can look like a drift) */
+    for (size_t j = 0; j < nd && !res.divergence; j++) {
+        for (size_t k = 0; k < n; k++) y[k] = q[k * nd + j];
+        aeroserv_response_kind kj = AEROSERV_RESPONSE_UNKNOWN;
+        aeroserv_identify_params quiet = rp;
+        quiet.log = NULL;
+        quiet.error_text = NULL;
+        quiet.error_text_size = 0;
+        if (aeroserv_identify_classify(y, n, dt, &kj, NULL, NULL, &quiet) == AEROSERV_OK &&
+            kj == AEROSERV_RESPONSE_DIVERGENCE)
+            res.divergence = 1;
+    }
     /* the aeroelastic modes: the poles of all modal coordinates together, over the whole
      * record and over its first half (where a limit cycle still grows) */
     {
@@ -986,12 +999,6 @@ aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m
     const aeroserv_mode_response *d = &m->modes[m->dominant];
     const int fitted = d->transient == AEROSERV_RESPONSE_GROWING || d->transient == AEROSERV_RESPONSE_DECAYING ||
                        d->transient == AEROSERV_RESPONSE_NEUTRAL;
-    if (m->kind == AEROSERV_RESPONSE_DIVERGENCE) { /* a non-oscillatory departure */
-        *unstable = 1;
-        if (zeta) *zeta = fitted ? d->zeta_transient : d->zeta_end;
-        if (omega) *omega = d->omega;
-        return AEROSERV_OK;
-    }
     /* the aeroelastic modes: the least stable significant one, whole record or first half */
     double zp = INFINITY, wp = 0.0; /* the largest growth rate -zeta omega decides */
     for (int i = 0; i < m->n_poles && i < AEROSERV_IDENTIFY_MAX_POLES; i++)
@@ -1004,6 +1011,13 @@ aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m
     if (m->first_half_fitted && m->first_half_zeta < 0.0 && !(isfinite(zp) && zp < 0.0)) {
         zp = m->first_half_zeta;
         wp = m->first_half_omega;
+    }
+    if (m->divergence) { /* a coordinate departs: a growing oscillation's departure, or static divergence */
+        const int flutter = isfinite(zp) && zp < 0.0;
+        *unstable = 1;
+        if (zeta) *zeta = flutter ? zp : -1.0;
+        if (omega) *omega = flutter ? wp : 0.0;
+        return AEROSERV_OK;
     }
     if (isfinite(zp)) {
         *unstable = zp < 0.0; /* the sign, so that a search brackets zeta = 0 itself */

@@ -581,7 +581,8 @@ static void test_modes_small_in_pitch(void **state)
  * does): a large one decaying (zeta 0.04, omega 0.35) and a small one at 1.5 % of its
  * amplitude, growing (zeta -0.01, omega 1.6), then the same with the small one decaying
  * (zeta +0.01). In-vacuo coordinates carry both frequencies; the poles of all coordinates
- * together tell them apart, and the verdict follows the small mode's sign. */
+ * together tell them apart, and the verdict follows the small mode's sign; then a drift
+ * added to one coordinate: a divergence. */
 static void test_modes_mixed_aeroelastic(void **state)
 {
     (void)state;
@@ -620,6 +621,22 @@ static void test_modes_mixed_aeroelastic(void **state)
         } else {
             assert_true(fabs(vz - 0.01) < 2e-4 || fabs(vz - 0.04) < 2e-4);
         }
+        assert_int_equal(r.divergence, 0);
+    }
+    /* a second coordinate that departs without oscillating (0.1 (e^{0.03 t} - 1) added to
+     * the decaying record): a static divergence, unstable at zeta -1, omega 0 */
+    for (size_t k = 0; k < n; k++) q[2 * k + 1] += 0.1 * (exp(0.03 * (double)k * dt) - 1.0);
+    {
+        aeroserv_modal_response r;
+        r.struct_size = sizeof r;
+        const double wv[2] = {0.3, 1.5};
+        assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, wv, phi, &r, NULL), AEROSERV_OK);
+        int unstable = -1;
+        double vz = 0, vw = 1;
+        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, &vw), AEROSERV_OK);
+        assert_int_equal(r.divergence, 1);
+        assert_int_equal(unstable, 1);
+        assert_true(vz == -1.0 && vw == 0.0);
     }
     free(q);
 }
