@@ -22,3 +22,5 @@ echo "== oscillating flap, the paper's Fig. 6 (dual time, 128 steps per cycle, 3
 gnuplot -e "dir='results/fig6'; out='../docs/img/fig6_flap_cp.png'" plot_fig6.gp
 echo "== forced pitch, AGARD CT5 (dual time, 128 steps per cycle, 3 cycles)"
 "$build/aeroserv" forced ../cases/naca0012_ct5.ini --set motion.steps_per_cycle=128 --output results/ct5
+echo "== the servo's step response, section held (docs/validation.md 6.8; the Python package of the build)"
+PYTHONPATH="$build/python" /usr/bin/python3 servo_step.py ../docs/img/servo_step.png || echo "servo_step.py needs the Python package (AEROSERV_PYTHON, python3-cffi)"
