@@ -269,7 +269,9 @@ typedef struct aeroserv_modal_response {
                                        ///< growth rate -zeta omega)
     double first_half_omega;           ///< its frequency
     int divergence;                    ///< 1: a coordinate of the record (h/b, alpha, beta as given) departs
-                                       ///< without oscillating (aeroserv_identify_classify(): DIVERGENCE)
+                                       ///< without oscillating (aeroserv_identify_classify(): DIVERGENCE), and
+                                       ///< the aeroelastic fit agrees (a growing real pole of at least 1e-3 of
+                                       ///< the energy) or cannot explain the record (confidence < 0.9)
 } aeroserv_modal_response;
 
 /**

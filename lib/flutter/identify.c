@@ -779,7 +779,7 @@ static double half_range(const double *x, size_t n, size_t stride, size_t off, s
  * none; *zmin starts at INFINITY). */
 static int aeroelastic_poles(const double *eta, size_t n, size_t nd, double dt, const double *w,
                              const aeroserv_identify_params *rp, aeroserv_aeroelastic_mode *poles, int cap,
-                             double *conf, double *zmin, double *wmin)
+                             double *conf, double *zmin, double *wmin, int *real_growth)
 {
     idf_mode md[IDF_AE_MODES * 2 + 1];
     int nm = 0;
@@ -809,6 +809,10 @@ static int aeroelastic_poles(const double *eta, size_t n, size_t nd, double dt, 
          * slow real poles, so a non-oscillatory departure is left to the divergence test */
         m.significant = !m.real && m.energy_share >= IDF_AE_SHARE && pencil_spans(&md[i], tspan) &&
                         md[i].est.confidence >= IDF_PENCIL_CONF;
+        /* a growing real pole of weight that changes by e^0.5 over the record: what a
+         * divergence looks like to the fit */
+        if (real_growth && m.real && m.zeta < 0.0 && m.energy_share >= IDF_AE_SHARE && pencil_spans(&md[i], tspan))
+            *real_growth = 1;
         /* the least stable: the largest growth rate -zeta omega (a real pole's is its rate), so
          * that a slow real pole does not outrank a growing oscillation by its zeta of -1 */
         if (m.significant && (!isfinite(*zmin) || -m.zeta * m.omega > -*zmin * *wmin)) {
@@ -971,18 +975,23 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
      * record and over its first half (where a limit cycle still grows) */
     {
         double zmin = INFINITY, wmin = 0.0, conf = 0.0;
+        int real_growth = 0;
         res.n_poles = aeroelastic_poles(eta, n, nd, dt, omega_modes, &rp, res.poles, AEROSERV_IDENTIFY_MAX_POLES,
-                                        &conf, &zmin, &wmin);
+                                        &conf, &zmin, &wmin, &real_growth);
         res.pole_confidence = conf;
         aeroserv_aeroelastic_mode half[AEROSERV_IDENTIFY_MAX_POLES];
         double zh = INFINITY, wh = 0.0, ch = 0.0;
         if (aeroelastic_poles(eta, n / 2, nd, dt, omega_modes, &rp, half, AEROSERV_IDENTIFY_MAX_POLES, &ch, &zh,
-                              &wh) > 0 &&
+                              &wh, NULL) > 0 &&
             isfinite(zh)) {
             res.first_half_fitted = 1;
             res.first_half_zeta = zh;
             res.first_half_omega = wh;
         }
+        /* a coordinate's "divergence" stands when the fit agrees (a growing real pole) or
+         * cannot explain the record; a record it fits as decaying oscillations only has a
+         * residual drift, not a divergence */
+        if (res.divergence && res.n_poles > 0 && conf >= IDF_PENCIL_CONF && !real_growth) res.divergence = 0;
     }
     free(y);
     free(eta);
