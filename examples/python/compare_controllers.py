@@ -20,8 +20,17 @@ does with one accelerometer. Both commands go through the same clamp (beta_max) 
         [--gain G] [--out DIR]
 
 --quick runs a coarse mesh and 60 samples (seconds; the test suite's run); the default, the
-demo case as it is (200 samples on the 4 096-node mesh, about three minutes on one core).
-Prints each law's verdict and the plot's path.
+demo case as it is (200 samples on the 4 096-node mesh, about seven minutes on one core for
+the three runs). Prints each law's verdict and the plot's path.
+
+What it shows on the demo case (measured, docs/python.md): neither law suppresses this
+flutter. The open loop ends in a 20.1-degree limit cycle; the adaptive LQ in 18.9 degrees
+(the paper's set-up in the time-step limit, docs/validation.md 7.0); the damper, engaged
+after the same 24 learning samples, does not hold the flutter the learning excites and the
+section reaches an 18.6-degree limit cycle before the disturbance (gains -1, 0.3 and 1 all
+end at 18-20 degrees: with beta_max = 2 degrees and the paper's rate limit the flap saturates).
+On the coarse --quick mesh the same damper keeps the pitch below 0.5 degree: a law tuned on
+a coarse model fails on the converged one, which is the point of trying laws against CFD.
 """
 import argparse
 import math
