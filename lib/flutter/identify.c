@@ -772,11 +772,19 @@ static double half_range(const double *x, size_t n, size_t stride, size_t off, s
     return hi > lo ? 0.5 * (hi - lo) : 0.0;
 }
 
+/* Is the pole (z, w) less stable than (z0, w0)? By the growth rate -zeta omega (a real
+ * pole's is its rate), so that a slow real pole does not outrank a growing oscillation by
+ * its zeta of -1; anything is less stable than no pole (z0 = INFINITY). */
+static int less_stable(double z, double w, double z0, double w0)
+{
+    return !isfinite(z0) || -z * w > -z0 * w0;
+}
+
 /* The aeroelastic modes of the modal coordinates eta (n x nd): the multi-channel pencil,
  * each pole's energy at the end in the in-vacuo modal energy, which ones count. Returns
- * the number written to poles (0 when the fit failed), *conf its confidence, and the least
- * stable significant pole (largest growth rate -zeta omega) in *zmin, *wmin (unchanged when
- * none; *zmin starts at INFINITY). */
+ * the number written to poles (0 when the fit failed), *conf its confidence, the least
+ * stable significant pole in *zmin, *wmin when zmin is not NULL (unchanged when none; *zmin
+ * starts at INFINITY), and *real_growth when it is not NULL. */
 static int aeroelastic_poles(const double *eta, size_t n, size_t nd, double dt, const double *w,
                              const aeroserv_identify_params *rp, aeroserv_aeroelastic_mode *poles, int cap,
                              double *conf, double *zmin, double *wmin, int *real_growth)
@@ -813,9 +821,7 @@ static int aeroelastic_poles(const double *eta, size_t n, size_t nd, double dt, 
          * divergence looks like to the fit */
         if (real_growth && m.real && m.zeta < 0.0 && m.energy_share >= IDF_AE_SHARE && pencil_spans(&md[i], tspan))
             *real_growth = 1;
-        /* the least stable: the largest growth rate -zeta omega (a real pole's is its rate), so
-         * that a slow real pole does not outrank a growing oscillation by its zeta of -1 */
-        if (m.significant && (!isfinite(*zmin) || -m.zeta * m.omega > -*zmin * *wmin)) {
+        if (zmin && m.significant && less_stable(m.zeta, m.omega, *zmin, *wmin)) {
             *zmin = m.zeta;
             *wmin = m.omega;
         }
@@ -894,6 +900,10 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
     }
     double energy_sum = 0;
     size_t last_k0[AEROSERV_IDENTIFY_MAX_DOF];
+    aeroserv_identify_params quiet = rp; /* the inner classifications report nothing */
+    quiet.log = NULL;
+    quiet.error_text = NULL;
+    quiet.error_text_size = 0;
     for (size_t i = 0; i < nd; i++) {
         aeroserv_mode_response *m = &res.modes[i];
         for (size_t k = 0; k < n; k++) y[k] = eta[k * nd + i];
@@ -901,10 +911,6 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
         memset(&dom, 0, sizeof dom);
         double lco = 0;
         m->kind = AEROSERV_RESPONSE_UNKNOWN;
-        aeroserv_identify_params quiet = rp;
-        quiet.log = NULL;
-        quiet.error_text = NULL;
-        quiet.error_text_size = 0;
         if (aeroserv_identify_classify(y, n, dt, &m->kind, &dom, &lco, &quiet) != AEROSERV_OK)
             m->kind = AEROSERV_RESPONSE_UNKNOWN;
         m->omega = dom.omega;
@@ -963,10 +969,6 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
     for (size_t j = 0; j < nd && !res.divergence; j++) {
         for (size_t k = 0; k < n; k++) y[k] = q[k * nd + j];
         aeroserv_response_kind kj = AEROSERV_RESPONSE_UNKNOWN;
-        aeroserv_identify_params quiet = rp;
-        quiet.log = NULL;
-        quiet.error_text = NULL;
-        quiet.error_text_size = 0;
         if (aeroserv_identify_classify(y, n, dt, &kj, NULL, NULL, &quiet) == AEROSERV_OK &&
             kj == AEROSERV_RESPONSE_DIVERGENCE)
             res.divergence = 1;
@@ -974,10 +976,10 @@ aeroserv_status aeroserv_identify_classify_modes(const double *q, size_t n, int 
     /* the aeroelastic modes: the poles of all modal coordinates together, over the whole
      * record and over its first half (where a limit cycle still grows) */
     {
-        double zmin = INFINITY, wmin = 0.0, conf = 0.0;
+        double conf = 0.0; /* the whole record's least stable pole is the verdict's to pick */
         int real_growth = 0;
         res.n_poles = aeroelastic_poles(eta, n, nd, dt, omega_modes, &rp, res.poles, AEROSERV_IDENTIFY_MAX_POLES,
-                                        &conf, &zmin, &wmin, &real_growth);
+                                        &conf, NULL, NULL, &real_growth);
         res.pole_confidence = conf;
         aeroserv_aeroelastic_mode half[AEROSERV_IDENTIFY_MAX_POLES];
         double zh = INFINITY, wh = 0.0, ch = 0.0;
@@ -1011,7 +1013,7 @@ aeroserv_status aeroserv_identify_modal_verdict(const aeroserv_modal_response *m
     /* the aeroelastic modes: the least stable significant one, whole record or first half */
     double zp = INFINITY, wp = 0.0; /* the largest growth rate -zeta omega decides */
     for (int i = 0; i < m->n_poles && i < AEROSERV_IDENTIFY_MAX_POLES; i++)
-        if (m->poles[i].significant && (!isfinite(zp) || -m->poles[i].zeta * m->poles[i].omega > -zp * wp)) {
+        if (m->poles[i].significant && less_stable(m->poles[i].zeta, m->poles[i].omega, zp, wp)) {
             zp = m->poles[i].zeta;
             wp = m->poles[i].omega;
         }

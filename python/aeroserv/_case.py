@@ -1,5 +1,5 @@
 """Case files: the INI input of the aeroserv program, and the library's binding of it."""
-from ._lib import AeroservError, ErrorText, Handle, Params, error, ffi, lib, params, text
+from ._lib import AeroservError, ErrorText, Handle, Params, error, ffi, lib, text
 
 BIND = {
     "flow": lib.AEROSERV_CASE_BIND_FLOW,

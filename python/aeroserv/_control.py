@@ -7,7 +7,7 @@ import numpy as np
 from ._case import Case
 from ._flow import Coupled, Deformer, Flow, Structure, _create
 from ._geometry import _struct_dict
-from ._lib import AeroservError, ErrorText, Handle, Params, dptr, error, ffi, lib, params, text
+from ._lib import AeroservError, ErrorText, Handle, dptr, error, ffi, lib, params, text
 
 RESPONSE = {lib.AEROSERV_RESPONSE_DECAYING: "decaying", lib.AEROSERV_RESPONSE_GROWING: "growing",
             lib.AEROSERV_RESPONSE_LIMIT_CYCLE: "limit cycle", lib.AEROSERV_RESPONSE_DIVERGENCE: "divergence",
@@ -155,11 +155,14 @@ def _records(get, count, ctype):
 
 
 class _Run(Handle):
-    """Shared by the open- and closed-loop runs: the per-step callback."""
+    """Shared by the open-loop, closed-loop and forced runs: the library's run-to-the-end with
+    a per-step Python callback ``fn(run, step)`` (True stops; an exception is re-raised after
+    the run returns)."""
 
-    def _callback(self, ctype, fn):
-        if fn is None:
-            return ffi.NULL, None
+    _run_fn = None    # the library's aeroserv_<run>_run
+    _step_type = None  # its callback type
+
+    def _run(self, fn):
         box = {"error": None}
 
         def cb(user, run, step):
@@ -169,7 +172,11 @@ class _Run(Handle):
                 box["error"] = e
                 return 1
 
-        return ffi.callback(ctype, cb), box
+        c = ffi.callback(self._step_type, cb) if fn is not None else ffi.NULL
+        st = getattr(lib, self._run_fn)(self._p(), c, ffi.NULL)
+        if box["error"] is not None:
+            raise box["error"]
+        return st
 
 
 class ClosedLoop(_Run):
@@ -183,6 +190,8 @@ class ClosedLoop(_Run):
 
     _destroy = "aeroserv_closedloop_destroy"
     _last_error = "aeroserv_closedloop_last_error"
+    _run_fn = "aeroserv_closedloop_run"
+    _step_type = "aeroserv_closedloop_step_fn"
 
     def __init__(self, flow, structure, deformer, adaptive=None, control_law=None, params_=None, **kwargs):
         ap = params("adaptive", adaptive)
@@ -253,11 +262,7 @@ class ClosedLoop(_Run):
     def run(self, callback=None):
         """Run to the end (adaptive max_samples samples); ``callback(run, step)`` after each step
         may return True to stop. Returns result()."""
-        cb, box = self._callback("aeroserv_closedloop_step_fn", callback)
-        st = lib.aeroserv_closedloop_run(self._p(), cb, ffi.NULL)
-        if box and box["error"] is not None:
-            raise box["error"]
-        self._raise_law(st)
+        self._raise_law(self._run(callback))
         return self.result()
 
     @property
@@ -317,6 +322,8 @@ class OpenLoop(_Run):
 
     _destroy = "aeroserv_openloop_destroy"
     _last_error = "aeroserv_openloop_last_error"
+    _run_fn = "aeroserv_openloop_run"
+    _step_type = "aeroserv_openloop_step_fn"
 
     def __init__(self, flow, structure, deformer, params_=None, **kwargs):
         p = params("openloop", params_, flow=flow, structure=structure, deformer=deformer, **kwargs)
@@ -354,11 +361,7 @@ class OpenLoop(_Run):
 
     def run(self, callback=None):
         """Run to the end; ``callback(run, step)`` may return True to stop. Returns result()."""
-        cb, box = self._callback("aeroserv_openloop_step_fn", callback)
-        st = lib.aeroserv_openloop_run(self._p(), cb, ffi.NULL)
-        if box and box["error"] is not None:
-            raise box["error"]
-        self._check(st)
+        self._check(self._run(callback))
         return self.result()
 
     @property
@@ -409,6 +412,8 @@ class Forced(_Run):
 
     _destroy = "aeroserv_forced_destroy"
     _last_error = "aeroserv_forced_last_error"
+    _run_fn = "aeroserv_forced_run"
+    _step_type = "aeroserv_forced_step_fn"
 
     def __init__(self, flow, deformer, params_=None, **kwargs):
         p = params("forced", params_, flow=flow, deformer=deformer, **kwargs)
@@ -443,11 +448,7 @@ class Forced(_Run):
 
     def run(self, callback=None):
         """Run to the end; ``callback(run, step)`` may return True to stop. Returns cycles()."""
-        cb, box = self._callback("aeroserv_forced_step_fn", callback)
-        st = lib.aeroserv_forced_run(self._p(), cb, ffi.NULL)
-        if box and box["error"] is not None:
-            raise box["error"]
-        self._check(st)
+        self._check(self._run(callback))
         return self.harmonics()
 
     @property

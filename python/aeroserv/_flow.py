@@ -3,7 +3,7 @@ import weakref
 
 import numpy as np
 
-from ._lib import ErrorText, Handle, Params, dptr, error, ffi, lib, params, text
+from ._lib import ErrorText, Handle, dptr, error, ffi, lib, params, text
 from ._geometry import _struct_dict
 
 FIELDS = {

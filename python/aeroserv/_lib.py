@@ -119,7 +119,8 @@ def set_fields(cstruct, keep, kwargs):
     """Set the members of a cffi struct from keyword arguments: strings are kept alive in
     ``keep``, enum members take their symbolic names, arrays take sequences, and Handle
     objects pass their C pointer. An unknown member is a TypeError naming it."""
-    names = {f for f, _ in ffi.typeof(cstruct[0]).fields}
+    fields = dict(ffi.typeof(cstruct[0]).fields)
+    names = set(fields)
     for k, v in kwargs.items():
         if k not in names or k in ("struct_size", "error_text", "error_text_size", "error_field"):
             raise TypeError("%s has no settable member %r (members: %s)"
@@ -130,7 +131,7 @@ def set_fields(cstruct, keep, kwargs):
         elif isinstance(v, Params):
             keep.append(v)
             v = v.c
-        t = ffi.typeof(cstruct[0]).fields[[f for f, _ in ffi.typeof(cstruct[0]).fields].index(k)][1].type
+        t = fields[k].type
         if t.kind == "array":
             arr = getattr(cstruct, k)
             vals = list(v)
