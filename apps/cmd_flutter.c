@@ -278,27 +278,6 @@ static double as_stored(double v)
     return strtod(buf, NULL);
 }
 
-/* Whether a record that stopped early was growing: the peak |alpha| or |h| over its last
- * quarter at least five times that over its first quarter (the start is an impulse from
- * rest, so the first quarter holds the initial swing), over at least half a period. */
-static int grew_before_breakdown(const ol_run *r)
-{
-    if (r->rows < 8 || (double)(r->rows - 1) < 0.5 * (double)r->spp) return 0;
-    size_t q = r->rows / 4;
-    double first[OL_NCOL] = {0}, last[OL_NCOL] = {0}, v[OL_NCOL];
-    for (size_t i = 0; i < r->rows; i++) {
-        ol_row(r, (long)i, v);
-        for (int col = OL_H; col <= OL_ALPHA; col++) {
-            const double a = fabs(v[col]);
-            if (i < q && a > first[col]) first[col] = a;
-            if (i >= r->rows - q && a > last[col]) last[col] = a;
-        }
-    }
-    for (int col = OL_H; col <= OL_ALPHA; col++)
-        if (first[col] > 0 && last[col] >= 5.0 * first[col]) return 1;
-    return 0;
-}
-
 static void master_have_steady(fl_ctx *x, int k);
 static void master_tick(void *user);
 
@@ -466,16 +445,18 @@ static int run_at(fl_ctx *x, int k, double u, fl_run *out)
         goto failed;
     }
     if (er > 0) {
-        /* a breakdown of a response already seen growing counts as unstable */
-        if (run.classified && (run.verdict == AEROSERV_RESPONSE_GROWING || run.verdict == AEROSERV_RESPONSE_LIMIT_CYCLE ||
-                               run.verdict == AEROSERV_RESPONSE_DIVERGENCE)) {
+        /* a breakdown of a response seen growing counts as unstable (the library's verdict) */
+        const int word = run.verdict == AEROSERV_RESPONSE_GROWING || run.verdict == AEROSERV_RESPONSE_LIMIT_CYCLE ||
+                         run.verdict == AEROSERV_RESPONSE_DIVERGENCE;
+        if (run.breakdown_growing) {
             r.unstable = 1;
-            snprintf(r.msg, sizeof r.msg, "breakdown after a growing response (counted unstable): %.400s", run.msg);
-        } else if (grew_before_breakdown(&run)) {
-            r.unstable = 1;
-            snprintf(r.outcome, sizeof r.outcome, "growing");
-            snprintf(r.msg, sizeof r.msg, "breakdown after a fivefold growth of the response (counted unstable): %.380s",
-                     run.msg);
+            if (word) {
+                snprintf(r.msg, sizeof r.msg, "breakdown after a growing response (counted unstable): %.400s", run.msg);
+            } else {
+                snprintf(r.outcome, sizeof r.outcome, "growing");
+                snprintf(r.msg, sizeof r.msg, "breakdown after a fivefold growth of the response (counted unstable): %.380s",
+                         run.msg);
+            }
         } else {
             snprintf(r.msg, sizeof r.msg, "%.450s", run.msg);
             goto failed;

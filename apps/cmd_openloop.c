@@ -128,6 +128,7 @@ int ol_run_exec(ol_run *r)
     r->inner_last = 0;
     r->classified = 0;
     r->unstable = 0;
+    r->breakdown = r->breakdown_growing = 0;
     r->kind = AEROSERV_RESPONSE_UNKNOWN;
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     aeroserv_openloop_params op; /* [openloop], the velocities by this run's omega_alpha */
@@ -201,6 +202,8 @@ int ol_run_exec(ol_run *r)
         r->verdict = res.verdict;
         r->verdict_zeta = res.verdict_zeta;
         r->verdict_omega = res.verdict_omega;
+        r->breakdown = res.breakdown;
+        r->breakdown_growing = res.breakdown_growing;
     }
     r->spring_unconverged = aeroserv_coupled_get_spring_unconverged(r->cpl);
     r->cpl = NULL;

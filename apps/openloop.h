@@ -82,6 +82,7 @@ typedef struct ol_run {
     int verdict_modal;            /* the verdict (unstable) is the modes' (1) or the pitch history's (0) */
     aeroserv_response_kind verdict; /* the deciding response, its damping and omega/omega_alpha */
     double verdict_zeta, verdict_omega;
+    int breakdown, breakdown_growing; /* a step failed; the record was growing before it (unstable 1) */
 } ol_run;
 
 /* Run (the library's aeroserv_openloop): coupled system created, initial state set (or

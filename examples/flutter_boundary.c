@@ -69,8 +69,8 @@ int main(int argc, char **argv)
         /* dh/dt = -0.02 c omega_alpha: d(h/b)/dt = -0.04 omega_alpha */
         if (aeroserv_structure_create(&st, &s) == AEROSERV_OK &&
             (op.structure = s, op.qdot0[0] = -0.04 * aeroserv_structure_get_omega_alpha(s), 1) &&
-            aeroserv_openloop_create(&op, &run) == AEROSERV_OK && aeroserv_openloop_run(run, NULL, NULL) == AEROSERV_OK &&
-            aeroserv_openloop_get_result(run, &res) == AEROSERV_OK)
+            aeroserv_openloop_create(&op, &run) == AEROSERV_OK && (aeroserv_openloop_run(run, NULL, NULL), 1) &&
+            aeroserv_openloop_get_result(run, &res) == AEROSERV_OK) /* a breakdown: unstable if it grew, else -1 */
             fr = (aeroserv_flutter_run){u, res.unstable, res.verdict, res.verdict_zeta, res.verdict_omega};
         printf("U %-8.5f %-8s zeta %+.5f omega/omega_alpha %.4f\n", u, fr.unstable < 0 ? "failed" : fr.unstable ? "unstable" : "stable",
                fr.zeta, fr.omega);

@@ -79,7 +79,8 @@ typedef struct aeroserv_openloop_result {
     double lco_amplitude;               /**< limit cycle: pitch amplitude, rad */
     int unstable;                       /**< the verdict (see verdict): 1 unstable, 0 stable (since 0.3 from
                                              every mode when @ref modal_classified, before from the pitch
-                                             history alone) */
+                                             history alone); after a breakdown see @ref breakdown_growing
+                                             (1, or -1: no verdict) */
     int modal_classified;               /**< 1 if @ref modal is set (since 0.3) */
     aeroserv_modal_response modal;      /**< every structural mode (in vacuo, aeroserv_structure_get_frequencies):
                                              aeroserv_identify_classify_modes() of the h/b, alpha (, beta)
@@ -96,6 +97,16 @@ typedef struct aeroserv_openloop_result {
                                              docs/identify.md "The verdict"); else dominant.zeta. What a flutter
                                              search interpolates (since 0.3) */
     double verdict_omega;               /**< its frequency, omega/omega_alpha (since 0.3) */
+    int breakdown;                      /**< 1: a step failed and the record ends at it (aeroserv_openloop_last_error()
+                                             says why: a negative density, an inverted cell of the deformed grid);
+                                             the fields above describe the record up to it (since 0.3) */
+    int breakdown_growing;              /**< with breakdown: 1 when the record was growing before it (the verdict
+                                             above is growing, a limit cycle or divergence, or the peak |alpha| or
+                                             |h/b| over the record's last quarter is at least five times that over
+                                             its first quarter, over at least half a pitch period): the run counts
+                                             unstable, @ref unstable is 1. 0: the breakdown says nothing about
+                                             stability and @ref unstable is -1 (what aeroserv_flutter_search_feed()
+                                             takes as a failed run) (since 0.3) */
 } aeroserv_openloop_result;
 
 /** @brief Called by aeroserv_openloop_run() after every step; non-zero stops the run. */
@@ -165,7 +176,9 @@ AEROSERV_API aeroserv_status aeroserv_openloop_get_row(const aeroserv_openloop *
 /**
  * @brief What the run did so far, and the classification of its pitch history
  *        (aeroserv_identify_classify() on the history, decimated to at most about 64 samples
- *        per pitch period).
+ *        per pitch period) and of every mode; also after a failed step (a breakdown), whose
+ *        record counts unstable when it was growing (@ref aeroserv_openloop_result::breakdown_growing),
+ *        so that a flutter search goes on past a run that broke down in its flutter.
  * @param[in] r run. @param[out] res result (set res->struct_size first).
  * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small); AEROSERV_ERR_NO_MEMORY.
  * @note Const getter. @since 0.3

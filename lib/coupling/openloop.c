@@ -232,6 +232,26 @@ aeroserv_status aeroserv_openloop_get_row(const aeroserv_openloop *r, long step,
     return AEROSERV_OK;
 }
 
+/* Whether the record grew: the peak |h/b| or |alpha| over its last quarter at least five
+ * times that over its first quarter (the start is an impulse from rest, so the first quarter
+ * holds the initial swing), over at least half a pitch period. */
+static int grew_fivefold(const aeroserv_openloop *r)
+{
+    const size_t rows = (size_t)r->nstep + 1;
+    if (rows < 8 || (double)(rows - 1) < 0.5 * (double)r->spp) return 0;
+    const size_t q = rows / 4;
+    double first[2] = {0, 0}, last[2] = {0, 0};
+    for (size_t i = 0; i < rows; i++)
+        for (int j = 0; j < 2; j++) {
+            const double a = fabs(r->hist[i * NCOL + 1 + (size_t)j]);
+            if (i < q && a > first[j]) first[j] = a;
+            if (i >= rows - q && a > last[j]) last[j] = a;
+        }
+    for (int j = 0; j < 2; j++)
+        if (first[j] > 0 && last[j] >= 5.0 * first[j]) return 1;
+    return 0;
+}
+
 aeroserv_status aeroserv_openloop_get_result(const aeroserv_openloop *r, aeroserv_openloop_result *out)
 {
     if (!r || !out || out->struct_size < offsetof(aeroserv_openloop_result, unstable) + sizeof(int))
@@ -298,6 +318,15 @@ aeroserv_status aeroserv_openloop_get_result(const aeroserv_openloop *r, aeroser
         case AEROSERV_RESPONSE_DIVERGENCE: res.unstable = 1; break;
         default: res.unstable = res.dominant.zeta < 0 ? 1 : 0;
         }
+    }
+    if (r->failed) {
+        /* a breakdown: unstable when the record was growing before it, else no verdict */
+        res.breakdown = 1;
+        res.breakdown_growing = res.classified &&
+                                (res.verdict == AEROSERV_RESPONSE_GROWING || res.verdict == AEROSERV_RESPONSE_LIMIT_CYCLE ||
+                                 res.verdict == AEROSERV_RESPONSE_DIVERGENCE);
+        if (!res.breakdown_growing) res.breakdown_growing = grew_fivefold(r);
+        res.unstable = res.breakdown_growing ? 1 : -1;
     }
     memcpy(out, &res, out->struct_size < sizeof res ? out->struct_size : sizeof res);
     return AEROSERV_OK;

@@ -386,16 +386,18 @@ class OpenLoop(_Run):
         """steps, inner_total, unconverged; the pitch history's kind (a word), zeta, omega and
         lco_amplitude; the modal classification (every degree of freedom); and the verdict
         (unstable, from the modes when they could be told apart: verdict, verdict_zeta,
-        verdict_omega, verdict_modal)."""
+        verdict_omega, verdict_modal). After a failed step (``run()`` raised), breakdown is True
+        and unstable is True when the record grew before it (breakdown_growing), else None."""
         r = ffi.new("aeroserv_openloop_result *")
         r.struct_size = ffi.sizeof("aeroserv_openloop_result")
         self._check(lib.aeroserv_openloop_get_result(self._p(), r))
         d = {"steps": r.steps, "inner_total": r.inner_total, "unconverged": r.unconverged,
              "classified": bool(r.classified), "kind": RESPONSE.get(r.kind, "unknown"), "kind_code": int(r.kind),
              "zeta": r.dominant.zeta, "omega": r.dominant.omega, "lco_amplitude": r.lco_amplitude,
-             "unstable": bool(r.unstable), "verdict": RESPONSE.get(r.verdict, "unknown"),
+             "unstable": None if r.unstable < 0 else bool(r.unstable), "verdict": RESPONSE.get(r.verdict, "unknown"),
              "verdict_code": int(r.verdict), "verdict_zeta": r.verdict_zeta, "verdict_omega": r.verdict_omega,
-             "verdict_modal": bool(r.verdict_modal)}
+             "verdict_modal": bool(r.verdict_modal), "breakdown": bool(r.breakdown),
+             "breakdown_growing": bool(r.breakdown_growing)}
         if r.modal_classified:
             m = r.modal
             d["modal"] = {"kind": RESPONSE.get(m.kind), "transient": RESPONSE.get(m.transient),
@@ -513,14 +515,15 @@ class FlutterSearch(Handle):
         self._check(lib.aeroserv_flutter_search_feed(self._p(), r))
 
     def search(self, run_at):
-        """Drive the search with ``run_at(u)``; a run that raises AeroservError counts as failed."""
+        """Drive the search with ``run_at(u)``; a run that raises AeroservError, or whose result's
+        unstable is None (a breakdown that did not grow), counts as failed."""
         while True:
             u = self.next()
             if u is None:
                 return self.result()
             try:
                 r = run_at(u)
-                self.feed(u, 1 if r["unstable"] else 0,
+                self.feed(u, -1 if r["unstable"] is None else 1 if r["unstable"] else 0,
                           r.get("verdict_code", r.get("kind_code", lib.AEROSERV_RESPONSE_UNKNOWN)),
                           r.get("verdict_zeta", r.get("zeta", 0.0)), r.get("verdict_omega", r.get("omega", 0.0)))
             except AeroservError:

@@ -178,6 +178,7 @@ def test_open_loop_from_a_case():
     res = run.run()
     h = run.history()
     assert res["steps"] == 32 and len(h["t"]) == 33
+    assert not res["breakdown"] and res["unstable"] in (True, False)
     assert h["t"][-1] == pytest.approx(2 * 2 * math.pi / run.omega_alpha, rel=1e-12)
     q, qd = run.coupled.state()
     assert q[1] == pytest.approx(h["alpha"][-1], abs=0)
@@ -213,6 +214,9 @@ def test_flutter_search_brackets_a_boundary():
     r = s.search(run_at)
     assert r["status"] == "bracketed" and not r["static_divergence"]
     assert r["u_stable"] <= 2.345 <= r["u_unstable"] and r["u_unstable"] - r["u_stable"] <= 1e-3 * 2.345 + 1e-12
+    # a run without a verdict (a breakdown that did not grow: unstable None) fails the search
+    s = aeroserv.FlutterSearch(u_low=1.0, u_high=4.0, tolerance=1e-3)
+    assert s.search(lambda u: {"unstable": None, "breakdown": True})["status"] == "failed"
 
 
 def test_filter_is_the_analog_butterworth():

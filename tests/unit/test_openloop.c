@@ -198,12 +198,82 @@ static void test_refusals(void **state)
     rig_free(&r);
 }
 
+/* A run that breaks down. Far above the flutter speed (U 6 against about 2.6 on this mesh),
+ * from ten times the paper's impulse, the response grows until the flow breaks down (after
+ * 1.6 periods; the short record's classification is neutral, so the fivefold growth of its
+ * peak decides): the library's result counts it unstable, what a flutter search needs from
+ * its unstable end. A pitch rate that breaks the run in its first steps says nothing:
+ * unstable -1. */
+static void test_breakdown(void **state)
+{
+    (void)state;
+    rig r;
+    rig_spec sp;
+    rig_spec_fig12(&sp, 4);
+    sp.steady_orders = 5;
+    sp.steady_max_iter = 3000;
+    sp.sp.a = -0.2;
+    sp.sp.u_reduced = 6.0;
+    rig_make_spec(&r, &sp);
+    aeroserv_coupled_destroy(r.c);
+    r.c = NULL;
+    char err[AEROSERV_ERROR_TEXT_MAX] = "";
+    aeroserv_openloop_params p;
+    params(&r, &p, err, sizeof err);
+    p.periods = 20;
+    p.qdot0[0] *= 10;
+    aeroserv_openloop *ol = NULL;
+    assert_int_equal(aeroserv_openloop_create(&p, &ol), AEROSERV_OK);
+    const aeroserv_status st = aeroserv_openloop_run(ol, NULL, NULL);
+    aeroserv_openloop_result res;
+    res.struct_size = sizeof res;
+    assert_int_equal(aeroserv_openloop_get_result(ol, &res), AEROSERV_OK);
+    print_message("U 6: %s after %ld of %ld steps (%s); verdict %d, zeta %.4f, omega/omega_alpha %.4f; breakdown %d, "
+                  "growing %d, unstable %d\n",
+                  aeroserv_strerror(st), res.steps, aeroserv_openloop_get_total_steps(ol), aeroserv_openloop_last_error(ol),
+                  (int)res.verdict, res.verdict_zeta, res.verdict_omega, res.breakdown, res.breakdown_growing,
+                  res.unstable);
+    assert_int_not_equal(st, AEROSERV_OK);
+    assert_true(res.steps > 16 && res.steps < aeroserv_openloop_get_total_steps(ol));
+    assert_int_equal(res.breakdown, 1);
+    assert_int_equal(res.breakdown_growing, 1);
+    assert_int_equal(res.unstable, 1);
+    aeroserv_openloop_destroy(ol);
+    /* folded in the first step: no record to judge */
+    params(&r, &p, err, sizeof err);
+    aeroserv_flow_reset(r.f);
+    aeroserv_deformer_reset(r.d);
+    p.qdot0[1] = 20 * aeroserv_structure_get_omega_alpha(r.s);
+    assert_int_equal(aeroserv_openloop_create(&p, &ol), AEROSERV_OK);
+    assert_int_not_equal(aeroserv_openloop_run(ol, NULL, NULL), AEROSERV_OK);
+    assert_int_equal(aeroserv_openloop_get_result(ol, &res), AEROSERV_OK);
+    assert_true(res.steps < 8);
+    assert_int_equal(res.breakdown, 1);
+    assert_int_equal(res.breakdown_growing, 0);
+    assert_int_equal(res.unstable, -1);
+    aeroserv_openloop_destroy(ol);
+    /* a run that completes: no breakdown */
+    params(&r, &p, err, sizeof err);
+    aeroserv_flow_reset(r.f);
+    aeroserv_deformer_reset(r.d);
+    p.periods = 0.5;
+    assert_int_equal(aeroserv_openloop_create(&p, &ol), AEROSERV_OK);
+    assert_int_equal(aeroserv_openloop_run(ol, NULL, NULL), AEROSERV_OK);
+    assert_int_equal(aeroserv_openloop_get_result(ol, &res), AEROSERV_OK);
+    assert_int_equal(res.breakdown, 0);
+    assert_int_equal(res.breakdown_growing, 0);
+    assert_true(res.unstable == 0 || res.unstable == 1);
+    aeroserv_openloop_destroy(ol);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_run),
         cmocka_unit_test(test_checkpoint),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_breakdown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
