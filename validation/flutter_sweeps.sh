@@ -14,16 +14,14 @@ fi
 run=${AEROSERV_MPIRUN:-}
 machs=0.70,0.72,0.74,0.76,0.78,0.80,0.82,0.84,0.85,0.86,0.87,0.88,0.89,0.90
 common="--set flutter.machs=$machs --set flutter.u_low=1.5 --set flutter.u_high=4.5 --set flutter.periods=8 --set flutter.tolerance=0.01"
-mkdir -p results/fig10
-# results/fig10 holds the 0.2 sweep (the pitch history's verdict); results/fig10_modal the
-# 0.3 rerun of M 0.86-0.90 with the verdict of every mode (docs/validation.md 6.4):
-#   aeroserv flutter CASE $common --set flutter.machs=0.86,0.87,0.88,0.89,0.90 --output results/fig10_modal/{free,locked}
-# Rerun here with this build, the runs of results/fig10 are judged anew (their signature
-# names the verdict rule, so none is reused).
+mkdir -p results/fig10_modal
+# results/fig10_modal: the sweep with the verdict of every mode (0.3; docs/validation.md 6.4),
+# resumed from its runs files (a rerun with this build reuses every run whose signature
+# matches). results/fig10 keeps the 0.2 sweep judged by the pitch history alone.
 echo "== Fig. 10, flap free (3 DOF)"
-$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_3dof_flutter.ini $common --output results/fig10/free || true
+$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_3dof_flutter.ini $common --output results/fig10_modal/free || true
 echo "== Fig. 10, flap locked (2 DOF)"
-$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_locked.ini $common --output results/fig10/locked || true
+$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_locked.ini $common --output results/fig10_modal/locked || true
 echo "== Isogai case A"
 $run "$build/aeroserv" flutter ../cases/isogai_case_a.ini --set flutter.periods=8 --set flutter.u_high=10 \
   --output results/isogai || true

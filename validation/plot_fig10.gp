@@ -1,6 +1,7 @@
 # Fig. 10: U_f(M) of the NACA 64A006 section, flap free and locked, with the Theodorsen
-# (incompressible) values, and the rerun of M 0.86-0.90 with the verdict of every mode
-# (results/fig10_modal, docs/validation.md 6.4). gnuplot -e "dir='results'; out='x.png'" plot_fig10.gp
+# (incompressible) values: the boundary judged by every mode (results/fig10_modal, 0.3) and,
+# thin, the 0.2 sweep judged by the pitch history alone (results/fig10; docs/validation.md
+# 6.4). gnuplot -e "dir='results'; out='x.png'" plot_fig10.gp
 set terminal pngcairo size 1000,700 font 'sans,13'
 set output out
 set datafile separator ','
@@ -11,9 +12,10 @@ set title "Paper Fig. 10: flutter boundary of the NACA 64A006 section ({/Symbol 
 set xlabel 'Mach number'
 set ylabel 'U_f = U_{/Symbol \245}/(b {/Symbol w}_{/Symbol a})'
 set xrange [0.69:0.91]
-plot dir.'/fig10/free/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '#c03020' title '3 DOF, flap free', \
-     dir.'/fig10/locked/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorlines lw 2 pt 5 lc rgb '#3060a0' title '2 DOF, flap locked', \
-     dir.'/fig10_modal/free/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorbars lw 2 pt 6 ps 2 lc rgb '#e08000' title 'flap free, every mode decides (0.3)', \
-     dir.'/fig10_modal/locked/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorbars lw 2 pt 4 ps 2 lc rgb '#20a0a0' title 'flap locked, every mode decides (0.3)', \
+set yrange [2.0:4.1]
+plot dir.'/fig10_modal/free/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '#c03020' title '3 DOF, flap free (every mode decides)', \
+     dir.'/fig10_modal/locked/flutter_results.csv' skip 1 using 1:2:3:4 with yerrorlines lw 2 pt 5 lc rgb '#3060a0' title '2 DOF, flap locked (every mode decides)', \
+     dir.'/fig10/free/flutter_results.csv' skip 1 using 1:2 with linespoints lw 1 dt 2 pt 6 lc rgb '#e0a090' title 'flap free, pitch history only (0.2)', \
+     dir.'/fig10/locked/flutter_results.csv' skip 1 using 1:2 with linespoints lw 1 dt 2 pt 4 lc rgb '#90b0e0' title 'flap locked, pitch history only (0.2)', \
      3.4660 with lines dt 2 lc rgb '#c03020' title 'Theodorsen, flap free (3.466)', \
      3.4930 with lines dt 3 lc rgb '#3060a0' title 'Theodorsen, flap locked (3.493)'
