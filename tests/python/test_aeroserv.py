@@ -186,6 +186,21 @@ def test_open_loop_from_a_case():
     assert case.openloop_params().qdot0[0] == pytest.approx(2 * case["openloop.hdot0"] * run.omega_alpha)
 
 
+def test_open_loop_breakdown_counts_unstable_when_it_grew():
+    """Far above the flutter speed the response grows until the flow breaks down: run() raises,
+    result() still judges the record (what aeroserv flutter and a search need)."""
+    case = aeroserv.Case(os.path.join(SRC, "cases", "fig12_beta4_fail.ini"),
+                         dict(COARSE, **{"structure.u_reduced": 6.0, "openloop.hdot0": -0.1, "openloop.periods": 20,
+                                         "openloop.steps_per_period": 16, "openloop.dual_max_inner": 20,
+                                         "steady.orders": 5}))
+    run = aeroserv.OpenLoop.from_case(case)
+    with pytest.raises(aeroserv.AeroservError):
+        run.run()
+    res = run.result()
+    assert res["breakdown"] and res["breakdown_growing"] and res["unstable"] is True
+    assert 16 < res["steps"] < 320
+
+
 def test_forced_pitch_oscillation():
     """AGARD CT5's motion on a coarse mesh, one cycle of 24 steps: the lift follows the pitch."""
     case = aeroserv.Case(os.path.join(SRC, "cases", "naca0012_ct5.ini"),
