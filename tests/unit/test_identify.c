@@ -583,6 +583,17 @@ static void test_modes_small_in_pitch(void **state)
  * (zeta +0.01). In-vacuo coordinates carry both frequencies; the poles of all coordinates
  * together tell them apart, and the verdict follows the small mode's sign; then a drift
  * added to one coordinate: a divergence. */
+/* The modal classification of the 2-coordinate record q (n samples of dt; in-vacuo
+ * frequencies 0.3 and 1.5, modes phi) and its verdict, both asserted to succeed. */
+static void classify_and_judge(const double *q, size_t n, double dt, const double *phi, aeroserv_modal_response *r,
+                               int *unstable, double *vz, double *vw)
+{
+    r->struct_size = sizeof *r;
+    const double wv[2] = {0.3, 1.5};
+    assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, wv, phi, r, NULL), AEROSERV_OK);
+    assert_int_equal(aeroserv_identify_modal_verdict(r, unstable, vz, vw), AEROSERV_OK);
+}
+
 static void test_modes_mixed_aeroelastic(void **state)
 {
     (void)state;
@@ -604,12 +615,9 @@ static void test_modes_mixed_aeroelastic(void **state)
             }
         }
         aeroserv_modal_response r;
-        r.struct_size = sizeof r;
-        const double wv[2] = {0.3, 1.5};
-        assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, wv, phi, &r, NULL), AEROSERV_OK);
         int unstable = -1;
         double vz = 0, vw = 0;
-        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, &vw), AEROSERV_OK);
+        classify_and_judge(q, n, dt, phi, &r, &unstable, &vz, &vw);
         printf("mixed modes, small one zeta %+.3f: %d poles (confidence %.4f), verdict %d at zeta %+.5f omega %.4f\n",
                z[1], r.n_poles, r.pole_confidence, unstable, vz, vw);
         for (int i = 0; i < r.n_poles; i++)
@@ -628,12 +636,9 @@ static void test_modes_mixed_aeroelastic(void **state)
     for (size_t k = 0; k < n; k++) q[2 * k + 1] += 0.1 * (exp(0.03 * (double)k * dt) - 1.0);
     {
         aeroserv_modal_response r;
-        r.struct_size = sizeof r;
-        const double wv[2] = {0.3, 1.5};
-        assert_int_equal(aeroserv_identify_classify_modes(q, n, 2, dt, wv, phi, &r, NULL), AEROSERV_OK);
         int unstable = -1;
         double vz = 0, vw = 1;
-        assert_int_equal(aeroserv_identify_modal_verdict(&r, &unstable, &vz, &vw), AEROSERV_OK);
+        classify_and_judge(q, n, dt, phi, &r, &unstable, &vz, &vw);
         assert_int_equal(r.divergence, 1);
         assert_int_equal(unstable, 1);
         assert_true(vz == -1.0 && vw == 0.0);

@@ -16,18 +16,22 @@
 #define PI 3.14159265358979323846
 #include "coupled_rig.h"
 
-/* The Fig. 12 section on a 48 x 12 mesh, steady start, the rig's own coupling removed. */
-static void make(rig *r)
+/* The Fig. 12 section at reduced velocity u on a 48 x 12 mesh, steady start, the rig's own
+ * coupling removed. */
+static void make_at(rig *r, double u)
 {
     rig_spec p;
     rig_spec_fig12(&p, 4);
     p.steady_orders = 5;
     p.steady_max_iter = 3000;
     p.sp.a = -0.2; /* elastic axis 0.4 c: the rig's deformer pivot */
+    p.sp.u_reduced = u;
     rig_make_spec(r, &p);
     aeroserv_coupled_destroy(r->c);
     r->c = NULL;
 }
+
+static void make(rig *r) { make_at(r, 3.0); }
 
 static void params(const rig *r, aeroserv_openloop_params *p, char *err, size_t n)
 {
@@ -208,15 +212,7 @@ static void test_breakdown(void **state)
 {
     (void)state;
     rig r;
-    rig_spec sp;
-    rig_spec_fig12(&sp, 4);
-    sp.steady_orders = 5;
-    sp.steady_max_iter = 3000;
-    sp.sp.a = -0.2;
-    sp.sp.u_reduced = 6.0;
-    rig_make_spec(&r, &sp);
-    aeroserv_coupled_destroy(r.c);
-    r.c = NULL;
+    make_at(&r, 6.0);
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     aeroserv_openloop_params p;
     params(&r, &p, err, sizeof err);
