@@ -177,11 +177,11 @@ static int show_progress(void *user, const aeroserv_closedloop *run, long step)
 }
 
 /* One run of the loop from the steady state, or continued from a checkpoint (the library's
- * aeroserv_closedloop); 0 completed, 1 a step failed (r->msg, the records up to it kept),
+ * aeroserv_closedloop), added to ens when given (an ensemble's member); 0 completed, 1 a step failed (r->msg, the records up to it kept),
  * -1 set-up error (reported), -2 an optional restart refused (reported as a warning;
  * nothing run). */
 static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_ckpt *ck, cl_result *r,
-                    progress *prog, const char *label)
+                    progress *prog, const char *label, aeroserv_closedloop_ensemble *ens)
 {
     memset(r, 0, sizeof *r);
     r->restart_step = -1;
@@ -295,6 +295,10 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     r->loads = res.loads;
     for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
     for (long i = 0; i < r->nw; i++) aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
+    if (ens && aeroserv_closedloop_ensemble_add_run(ens, run, rc == 1, r->wall_s) != AEROSERV_OK) {
+        app_error("%s: %s", label, aeroserv_closedloop_ensemble_last_error(ens));
+        rc = -1;
+    }
 out:
     aeroserv_closedloop_destroy(run);
     aeroserv_deformer_destroy(def);
@@ -573,177 +577,117 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
 
 /* ---- ensembles (--seeds N): one run per learning-excitation seed, spread over ranks ---- */
 
-/* What an ensemble keeps of a seed's run (rank 0 receives it from the rank that ran it). */
-typedef struct cl_seed {
-    long seed;
-    int verdict;                   /* the envelope's, or CL_FAILED */
-    aeroserv_adaptive_envelope env; /* the library's pitch envelope of the run (before, first_after, last,
-                                       t_half, beta_peak are what an ensemble uses) */
-    long unconverged, steps, inner_total;
-    double wall_s;
-    long n_per;                    /* pitch periods of the record */
-    double *per;                   /* max |alpha| over each pitch period, rad */
-} cl_seed;
+static int verdict_of(const aeroserv_closedloop_member *m) { return m->failed ? CL_FAILED : m->envelope.verdict; }
 
 #define CL_SEED_HEAD 12            /* doubles before the envelope in a message */
 #define CL_TAG_SEED 31
 
-/* The pitch envelope per pitch period (t in (pP, (p+1)P]) of a run. */
-static int period_envelope(const cl_cfg *g, const cl_result *r, long *n, double **env)
+/* A member as doubles (a message between ranks of the same machine kind). */
+static double *member_pack(const aeroserv_closedloop_member *e, size_t *bytes)
 {
-    const double tend = r->nw ? r->w[r->nw - 1].t : 0;
-    long np = (long)ceil(tend / g->period - 1e-9);
-    if (np < 0) np = 0;
-    *n = np;
-    *env = calloc(np > 0 ? (size_t)np : 1, sizeof **env);
-    if (!*env) return -1;
-    for (long i = 0; i < r->nw; i++) {
-        long p = (long)ceil(r->w[i].t / g->period - 1e-9) - 1;
-        if (p < 0) p = 0;
-        if (p < np) (*env)[p] = fmax((*env)[p], fabs(r->w[i].alpha));
-    }
-    return 0;
-}
-
-static int seed_from_result(const cl_cfg *g, const cl_result *r, cl_seed *e)
-{
-    memset(e, 0, sizeof *e);
-    e->seed = (long)g->ap.seed;
-    e->env = r->env;
-    e->verdict = r->status == AEROSERV_OK ? r->env.verdict : CL_FAILED;
-    e->unconverged = r->unconverged;
-    e->steps = r->nw;
-    e->inner_total = r->inner_total;
-    e->wall_s = r->wall_s;
-    return period_envelope(g, r, &e->n_per, &e->per);
-}
-
-/* A seed's result as doubles (a message between ranks of the same machine kind). */
-static double *seed_pack(const cl_seed *e, size_t *bytes)
-{
-    const size_t n = CL_SEED_HEAD + (size_t)e->n_per;
+    const size_t n = CL_SEED_HEAD + (size_t)e->n_periods;
     double *b = malloc(n * sizeof *b);
     if (!b) return NULL;
-    const aeroserv_adaptive_envelope *v = &e->env;
-    const double head[CL_SEED_HEAD] = {(double)e->seed, e->verdict, v->before, v->first_after, v->last, v->t_half,
+    const aeroserv_adaptive_envelope *v = &e->envelope;
+    const double head[CL_SEED_HEAD] = {(double)e->seed, e->failed, v->before, v->first_after, v->last, v->t_half,
                                        v->beta_peak, (double)e->unconverged, (double)e->steps,
-                                       (double)e->inner_total, e->wall_s, (double)e->n_per};
+                                       (double)e->inner_total, e->wall_s, (double)v->verdict};
     memcpy(b, head, sizeof head);
-    if (e->n_per) memcpy(b + CL_SEED_HEAD, e->per, (size_t)e->n_per * sizeof *b);
+    if (e->n_periods) memcpy(b + CL_SEED_HEAD, e->period_max, (size_t)e->n_periods * sizeof *b);
     *bytes = n * sizeof *b;
     return b;
 }
 
-static int seed_unpack(const void *buf, size_t bytes, cl_seed *e)
+/* The member of a message; its period_max points into buf. */
+static int member_unpack(const void *buf, size_t bytes, aeroserv_closedloop_member *e)
 {
     memset(e, 0, sizeof *e);
     if (bytes < CL_SEED_HEAD * sizeof(double) || bytes % sizeof(double)) return -1;
     const double *b = buf;
-    const size_t n_per = bytes / sizeof(double) - CL_SEED_HEAD;
-    if (b[11] != (double)n_per) return -1;
+    e->struct_size = sizeof *e;
     e->seed = (long)b[0];
-    e->verdict = (int)b[1];
-    e->env.struct_size = sizeof e->env;
-    e->env.before = b[2];
-    e->env.first_after = b[3];
-    e->env.last = b[4];
-    e->env.t_half = b[5];
-    e->env.beta_peak = b[6];
+    e->failed = (int)b[1];
+    e->envelope.struct_size = sizeof e->envelope;
+    e->envelope.before = b[2];
+    e->envelope.first_after = b[3];
+    e->envelope.last = b[4];
+    e->envelope.t_half = b[5];
+    e->envelope.beta_peak = b[6];
     e->unconverged = (long)b[7];
     e->steps = (long)b[8];
     e->inner_total = (long)b[9];
     e->wall_s = b[10];
-    e->n_per = (long)n_per;
-    e->per = calloc(n_per ? n_per : 1, sizeof *e->per);
-    if (!e->per) return -1;
-    if (n_per) memcpy(e->per, b + CL_SEED_HEAD, n_per * sizeof *e->per);
+    e->envelope.verdict = (int)b[11];
+    e->n_periods = (long)(bytes / sizeof(double) - CL_SEED_HEAD);
+    e->period_max = b + CL_SEED_HEAD;
     return 0;
 }
 
-/* Mean, sample standard deviation, min and max of n values. */
-typedef struct cl_stat {
-    long n;
-    double mean, sd, min, max;
-} cl_stat;
-
-static cl_stat stat_of(const double *x, long n)
+static void stat_line(char *sum, size_t cap, size_t *len, const char *label, aeroserv_closedloop_stat s, double scale)
 {
-    cl_stat s = {n, 0, 0, 0, 0};
-    if (n > 0) s.min = s.max = x[0];
-    for (long i = 0; i < n; i++) {
-        s.mean += x[i];
-        s.min = fmin(s.min, x[i]);
-        s.max = fmax(s.max, x[i]);
-    }
-    if (n) s.mean /= (double)n;
-    for (long i = 0; i < n; i++) s.sd += (x[i] - s.mean) * (x[i] - s.mean);
-    s.sd = n > 1 ? sqrt(s.sd / (double)(n - 1)) : 0;
-    return s;
-}
-
-static void stat_line(char *sum, size_t cap, size_t *len, const char *label, const double *x, long n, double scale)
-{
-    cl_stat s = stat_of(x, n); /* scale > 0 */
-    s.mean *= scale;
-    s.sd *= scale;
-    s.min *= scale;
-    s.max *= scale;
+    const long n = s.n; /* scale > 0 */
     if (n == 0) ADD("  %-28s (none)\n", label);
-    else if (n == 1) ADD("  %-28s %10.4f %10s %10s %10.4f %10.4f  (1 run)\n", label, s.mean, "-", "-", s.min, s.max);
+    else if (n == 1)
+        ADD("  %-28s %10.4f %10s %10s %10.4f %10.4f  (1 run)\n", label, s.mean * scale, "-", "-", s.min * scale,
+            s.max * scale);
     else
-        ADD("  %-28s %10.4f %10.4f %10.4f %10.4f %10.4f  (%ld runs)\n", label, s.mean, s.sd, s.sd / sqrt((double)n),
-            s.min, s.max, n);
+        ADD("  %-28s %10.4f %10.4f %10.4f %10.4f %10.4f  (%ld runs)\n", label, s.mean * scale, s.sd * scale,
+            s.std_error * scale, s.min * scale, s.max * scale, n);
 }
 
-static int write_ensemble_runs(const char *dir, const cl_seed *e, long n)
+static int write_ensemble_runs(const char *dir, const aeroserv_closedloop_ensemble *ens)
 {
     out_file f;
     if (!out_open(&f, dir, "ensemble_runs.csv")) return -1;
     fprintf(f.f, "seed,verdict,before_deg,first_period_after_deg,last_period_deg,t_half_periods,beta_peak_deg,"
                  "unconverged_steps,steps,inner_per_step,wall_s\n");
-    for (long i = 0; i < n; i++)
-        fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f\n", e[i].seed,
-                verdict_short(e[i].verdict),
-                e[i].env.before / DEG, e[i].env.first_after / DEG, e[i].env.last / DEG, e[i].env.t_half,
-                e[i].env.beta_peak / DEG,
-                e[i].unconverged, e[i].steps, e[i].steps ? (double)e[i].inner_total / (double)e[i].steps : 0.0,
-                e[i].wall_s);
+    for (long i = 0; i < aeroserv_closedloop_ensemble_get_member_count(ens); i++) {
+        aeroserv_closedloop_member m = {.struct_size = sizeof m};
+        aeroserv_closedloop_ensemble_get_member(ens, i, &m);
+        const aeroserv_adaptive_envelope *v = &m.envelope;
+        fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f\n", m.seed, verdict_short(verdict_of(&m)),
+                v->before / DEG, v->first_after / DEG, v->last / DEG, v->t_half, v->beta_peak / DEG, m.unconverged,
+                m.steps, m.steps ? (double)m.inner_total / (double)m.steps : 0.0, m.wall_s);
+    }
     return out_close(&f);
 }
 
 /* per pitch period (by its end, omega_alpha t/2pi): mean, sd, min, max over the seeds, the
  * open loop, each seed */
-static int write_ensemble_envelope(const char *dir, const cl_seed *e, long n, const cl_seed *open)
+static int write_ensemble_envelope(const char *dir, const aeroserv_closedloop_ensemble *ens,
+                                   const aeroserv_closedloop_member *open)
 {
-    long np = open ? open->n_per : 0;
-    for (long i = 0; i < n; i++) np = e[i].n_per > np ? e[i].n_per : np;
-    double *x = malloc((n ? (size_t)n : 1) * sizeof *x);
+    const long n = aeroserv_closedloop_ensemble_get_member_count(ens), ne = aeroserv_closedloop_ensemble_get_period_count(ens);
+    const long np = open && open->n_periods > ne ? open->n_periods : ne;
+    aeroserv_closedloop_member *e = calloc(n ? (size_t)n : 1, sizeof *e);
     out_file f;
-    if (!x || !out_open(&f, dir, "ensemble_envelope.csv")) {
-        if (!x) app_error("out of memory");
-        free(x);
+    if (!e || !out_open(&f, dir, "ensemble_envelope.csv")) {
+        if (!e) app_error("out of memory");
+        free(e);
         return -1;
+    }
+    for (long i = 0; i < n; i++) {
+        e[i].struct_size = sizeof e[i];
+        aeroserv_closedloop_ensemble_get_member(ens, i, &e[i]);
     }
     fprintf(f.f, "omega_t_over_2pi_end,mean_deg,sd_deg,min_deg,max_deg,open_loop_deg");
     for (long i = 0; i < n; i++) fprintf(f.f, ",seed_%ld_deg", e[i].seed);
     fputc('\n', f.f);
     for (long p = 0; p < np; p++) {
-        long m = 0;
-        for (long i = 0; i < n; i++)
-            if (p < e[i].n_per) x[m++] = e[i].per[p] / DEG;
-        cl_stat s = stat_of(x, m);
+        aeroserv_closedloop_stat s;
         fprintf(f.f, "%ld", p + 1);
-        if (m) fprintf(f.f, ",%.8g,%.8g,%.8g,%.8g", s.mean, s.sd, s.min, s.max);
+        if (p < ne && aeroserv_closedloop_ensemble_get_period_stat(ens, p, &s) == AEROSERV_OK)
+            fprintf(f.f, ",%.8g,%.8g,%.8g,%.8g", s.mean / DEG, s.sd / DEG, s.min / DEG, s.max / DEG);
         else fprintf(f.f, ",,,,");
-        if (open && p < open->n_per) fprintf(f.f, ",%.8g", open->per[p] / DEG);
+        if (open && p < open->n_periods) fprintf(f.f, ",%.8g", open->period_max[p] / DEG);
         else fprintf(f.f, ",");
         for (long i = 0; i < n; i++) {
-            if (p < e[i].n_per) fprintf(f.f, ",%.8g", e[i].per[p] / DEG);
+            if (p < e[i].n_periods) fprintf(f.f, ",%.8g", e[i].period_max[p] / DEG);
             else fprintf(f.f, ",");
         }
         fputc('\n', f.f);
     }
-    free(x);
+    free(e);
     return out_close(&f);
 }
 
@@ -771,19 +715,29 @@ static int write_ensemble_plot(const char *dir, const char *name, long n, int op
     return app_gnuplot(script, tmp, png);
 }
 
-static void seed_line(const cl_seed *e)
+static void seed_line(const aeroserv_closedloop_member *e)
 {
     char th[48] = "";
-    if (e->env.t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->env.t_half);
+    if (e->envelope.t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->envelope.t_half);
     printf("  seed %-6ld %-15s last period %8.4f deg%s; %ld of %ld steps unconverged; %.1f s\n", e->seed,
-           verdict_short(e->verdict),
-           e->env.last / DEG, th, e->unconverged, e->steps, e->wall_s);
+           verdict_short(verdict_of(e)), e->envelope.last / DEG, th, e->unconverged, e->steps, e->wall_s);
     fflush(stdout);
 }
 
-/* One seed's run into dir/seed_<s>/ (its CSV, summary and plot, without the open loop). */
+/* Member `seed` of ens (its period_max valid until the next add). 0 found, -1 not. */
+static int member_find(const aeroserv_closedloop_ensemble *ens, long seed, aeroserv_closedloop_member *m)
+{
+    for (long i = 0; i < aeroserv_closedloop_ensemble_get_member_count(ens); i++) {
+        m->struct_size = sizeof *m;
+        if (aeroserv_closedloop_ensemble_get_member(ens, i, m) == AEROSERV_OK && m->seed == seed) return 0;
+    }
+    return -1;
+}
+
+/* One seed's run into dir/seed_<s>/ (its CSV, summary and plot, without the open loop),
+ * added to ens. */
 static int ensemble_member(const app_options *o, const aeroserv_case *c, cl_cfg *g, const char *dir, long seed,
-                           progress *prog, cl_seed *e)
+                           progress *prog, aeroserv_closedloop_ensemble *ens)
 {
     char sub[4200], name[64], label[96], chk[4300];
     snprintf(name, sizeof name, "seed_%ld", seed);
@@ -794,7 +748,7 @@ static int ensemble_member(const app_options *o, const aeroserv_case *c, cl_cfg 
     cl_result r;
     const cl_ckpt ck = {g->checkpoint_every > 0 ? chk : NULL, NULL, 0};
     int rc = -1;
-    if (run_loop(c, g, 0, &ck, &r, prog, label) < 0) goto out;
+    if (run_loop(c, g, 0, &ck, &r, prog, label, ens) < 0) goto out;
     if (r.status != AEROSERV_OK) app_error("seed %ld: %s", seed, r.msg);
     if (g->dual && r.unconverged > 0)
         app_error("warning: seed %ld: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
@@ -808,10 +762,6 @@ static int ensemble_member(const app_options *o, const aeroserv_case *c, cl_cfg 
     int png = 1;
     aeroserv_case_get_bool(c, "output", "png", &png);
     if (png && !o->no_png && write_plot(sub, app_string(c, "case", "name"), 0) < 0) goto out;
-    if (seed_from_result(g, &r, e) != 0) {
-        app_error("out of memory");
-        goto out;
-    }
     rc = 0;
 out:
     result_free(&r);
@@ -830,12 +780,12 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         return -1;
     }
     int rc = -1;
-    cl_seed *e = calloc((size_t)n, sizeof *e), open;
-    memset(&open, 0, sizeof open);
-    int *have = calloc((size_t)n, sizeof *have);
+    aeroserv_closedloop_ensemble *ens = NULL, *ens_open = NULL; /* the seeds; the open loop alone */
+    aeroserv_closedloop_member open = {.struct_size = sizeof open}, m;
     cl_result ro;
     memset(&ro, 0, sizeof ro);
-    if (!e || !have) {
+    if (aeroserv_closedloop_ensemble_create(&ens) != AEROSERV_OK ||
+        aeroserv_closedloop_ensemble_create(&ens_open) != AEROSERV_OK) {
         app_error("out of memory");
         goto out;
     }
@@ -847,23 +797,22 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     if (rank == 0 && g->compare) {
         char sub[4200];
         const cl_ckpt ck = {NULL, NULL, 0};
-        if (app_subdir(sub, sizeof sub, dir, "open_loop") != 0 || run_loop(c, g, 1, &ck, &ro, prog, "open loop") < 0)
+        if (app_subdir(sub, sizeof sub, dir, "open_loop") != 0 || run_loop(c, g, 1, &ck, &ro, prog, "open loop", ens_open) < 0)
             goto out;
         if (ro.status != AEROSERV_OK) app_error("open loop: %s", ro.msg);
         if (write_samples(sub, g, &ro, NULL) != 0 || write_steps(sub, g, &ro, NULL) != 0 ||
-            seed_from_result(g, &ro, &open) != 0)
+            aeroserv_closedloop_ensemble_get_member(ens_open, 0, &open) != AEROSERV_OK)
             goto out;
     }
     for (long j = rank; j < n; j += size) {
-        if (ensemble_member(o, c, g, dir, s0 + j, prog, &e[j]) != 0) {
+        if (ensemble_member(o, c, g, dir, s0 + j, prog, ens) != 0 || member_find(ens, s0 + j, &m) != 0) {
             if (size > 1) fmpi_abort(1);
             goto out;
         }
-        have[j] = 1;
-        if (rank == 0 && !o->quiet) seed_line(&e[j]);
+        if (rank == 0 && !o->quiet) seed_line(&m);
         if (rank > 0) {
             size_t bytes = 0;
-            double *b = seed_pack(&e[j], &bytes);
+            double *b = member_pack(&m, &bytes);
             if (!b) {
                 app_error("MPI rank %d: out of memory", rank);
                 fmpi_abort(1);
@@ -880,47 +829,20 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         int src = 0, tag = 0;
         void *buf = NULL;
         size_t bytes = 0;
-        cl_seed x;
-        memset(&x, 0, sizeof x);
-        if (fmpi_recv(1, &src, &tag, &buf, &bytes) < 0 || tag != CL_TAG_SEED || seed_unpack(buf, bytes, &x) != 0 ||
-            x.seed < s0 || x.seed >= s0 + n || have[x.seed - s0]) {
+        if (fmpi_recv(1, &src, &tag, &buf, &bytes) < 0 || tag != CL_TAG_SEED || member_unpack(buf, bytes, &m) != 0 ||
+            m.seed < s0 || m.seed >= s0 + n || aeroserv_closedloop_ensemble_add(ens, &m) != AEROSERV_OK) {
             app_error("MPI rank %d: unexpected message (tag %d, %zu bytes)", src, tag, bytes);
             free(buf);
             fmpi_abort(1);
         }
+        if (!o->quiet) seed_line(&m);
         free(buf);
-        e[x.seed - s0] = x;
-        have[x.seed - s0] = 1;
-        if (!o->quiet) seed_line(&x);
     }
     /* the tables, the plot, the summary */
-    if (write_ensemble_runs(dir, e, n) != 0 || write_ensemble_envelope(dir, e, n, g->compare ? &open : NULL) != 0)
+    aeroserv_closedloop_ensemble_summary es = {.struct_size = sizeof es};
+    if (write_ensemble_runs(dir, ens) != 0 || write_ensemble_envelope(dir, ens, g->compare ? &open : NULL) != 0 ||
+        aeroserv_closedloop_ensemble_get_summary(ens, &es) != AEROSERV_OK)
         goto out;
-    double *v[5];
-    long cnt[5] = {0, 0, 0, 0, 0}, nh = 0, nok = 0, unc = 0, steps = 0, inner = 0;
-    int fail = 0;
-    for (int k = 0; k < 5; k++) fail |= !(v[k] = malloc((size_t)n * sizeof(double)));
-    if (fail) {
-        for (int k = 0; k < 5; k++) free(v[k]);
-        app_error("out of memory");
-        goto out;
-    }
-    double wall = 0;
-    for (long i = 0; i < n; i++) {
-        cnt[e[i].verdict == CL_UNDECIDED_SHORT ? CL_UNDECIDED_EARLY : e[i].verdict]++;
-        unc += e[i].unconverged;
-        steps += e[i].steps;
-        inner += e[i].inner_total;
-        wall += e[i].wall_s;
-        if (e[i].verdict == CL_FAILED) continue;
-        const aeroserv_adaptive_envelope *ev = &e[i].env;
-        v[0][nok] = ev->before;
-        v[1][nok] = ev->first_after;
-        v[2][nok] = ev->last;
-        v[3][nok] = ev->last / fmax(ev->first_after, 1e-300);
-        nok++;
-        if (ev->t_half >= 0) v[4][nh++] = ev->t_half;
-    }
     char sum[8192];
     const size_t cap = sizeof sum;
     size_t nlen = 0, *len = &nlen;
@@ -930,21 +852,22 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     if (g->dual)
         ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
             "steps stopped at the cap unconverged (all seeds)\n",
-            dual_name(g), steps ? (double)inner / (double)steps : 0.0, g->max_inner, g->orders, unc, steps);
-    ADD("  runs           %.1f s of runs in all\n", wall);
-    ADD("  verdicts       %ld suppressed, %ld not suppressed, %ld undecided, %ld failed (of %ld)\n",
-        cnt[CL_SUPPRESSED], cnt[CL_NOT_SUPPRESSED], cnt[CL_UNDECIDED_EARLY], cnt[CL_FAILED], n);
+            dual_name(g), es.steps ? (double)es.inner_total / (double)es.steps : 0.0, g->max_inner, g->orders,
+            es.unconverged, es.steps);
+    ADD("  runs           %.1f s of runs in all\n", es.wall_s);
+    ADD("  verdicts       %ld suppressed, %ld not suppressed, %ld undecided, %ld failed (of %ld)\n", es.suppressed,
+        es.not_suppressed, es.undecided, es.failed, n);
     ADD("  pitch amplitude (max |alpha| over one pitch period, deg), over the seeds:\n");
     ADD("  %-28s %10s %10s %10s %10s %10s\n", "", "mean", "sd", "std error", "min", "max");
-    stat_line(sum, cap, len, "before disturbance", v[0], nok, 1 / DEG);
-    stat_line(sum, cap, len, "first period after", v[1], nok, 1 / DEG);
-    stat_line(sum, cap, len, "last period", v[2], nok, 1 / DEG);
-    stat_line(sum, cap, len, "last / first period after", v[3], nok, 1);
-    stat_line(sum, cap, len, "time to halve (periods)", v[4], nh, 1);
+    stat_line(sum, cap, len, "before disturbance", es.before, 1 / DEG);
+    stat_line(sum, cap, len, "first period after", es.first_after, 1 / DEG);
+    stat_line(sum, cap, len, "last period", es.last, 1 / DEG);
+    stat_line(sum, cap, len, "last / first period after", es.last_over_first, 1);
+    stat_line(sum, cap, len, "time to halve (periods)", es.t_half, 1);
     if (g->compare)
-        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n", open.env.before / DEG,
-            open.env.first_after / DEG, open.env.last / DEG, verdict_text(open.verdict));
-    for (int k = 0; k < 5; k++) free(v[k]);
+        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n",
+            open.envelope.before / DEG, open.envelope.first_after / DEG, open.envelope.last / DEG,
+            verdict_text(verdict_of(&open)));
     if (out_write_text(dir, "summary.txt", sum) != 0) goto out;
     if (!o->quiet) {
         fputs(sum, stdout);
@@ -956,13 +879,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     const double t_dist = (double)g->ap.disturbance_sample * g->te / g->period;
     if (png && !o->no_png && write_ensemble_plot(dir, app_string(c, "case", "name"), n, g->compare, t_dist) < 0)
         goto out;
-    rc = cnt[CL_FAILED] == 0 && ro.status == AEROSERV_OK ? 0 : 1;
+    rc = es.failed == 0 && ro.status == AEROSERV_OK ? 0 : 1;
 out:
-    if (e)
-        for (long i = 0; i < n; i++) free(e[i].per);
-    free(e);
-    free(have);
-    free(open.per);
+    aeroserv_closedloop_ensemble_destroy(ens);
+    aeroserv_closedloop_ensemble_destroy(ens_open);
     result_free(&ro);
     return rc;
 }
@@ -1088,16 +1008,16 @@ int cmd_closedloop(const app_options *o)
 
     const char *name = app_string(c, "case", "name");
     g.fields_dir = dir;
-    if (run_loop(c, &g, 0, &ck_closed, &rc_closed, &prog, "closed loop") < 0) goto out;
+    if (run_loop(c, &g, 0, &ck_closed, &rc_closed, &prog, "closed loop", NULL) < 0) goto out;
     if (rc_closed.status != AEROSERV_OK) {
         app_error("closed loop: %s", rc_closed.msg);
     }
     if (g.compare) {
-        int orc = run_loop(c, &g, 1, &ck_open, &rc_open, &prog, "open loop");
+        int orc = run_loop(c, &g, 1, &ck_open, &rc_open, &prog, "open loop", NULL);
         if (orc == -2) {
             ck_open.restart = NULL;
             result_free(&rc_open);
-            orc = run_loop(c, &g, 1, &ck_open, &rc_open, &prog, "open loop");
+            orc = run_loop(c, &g, 1, &ck_open, &rc_open, &prog, "open loop", NULL);
         }
         if (orc < 0) goto out;
         if (rc_open.status != AEROSERV_OK) app_error("open loop: %s", rc_open.msg);

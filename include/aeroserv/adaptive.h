@@ -329,6 +329,14 @@ AEROSERV_API long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive
 AEROSERV_API double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a);
 
 /**
+ * @brief The seed of the learning excitation (aeroserv_adaptive_params.seed).
+ * @param[in] a the loop.
+ * @return the seed; 0 when @p a is NULL.
+ * @since 0.3
+ */
+AEROSERV_API unsigned long aeroserv_adaptive_get_seed(const aeroserv_adaptive *a);
+
+/**
  * @brief Interval between the filter's input samples: T_e / filter_rate for the digital
  *        filter, the flow step dt for the analog one (whose steps are exact).
  * @param[in] a the loop.
@@ -413,6 +421,22 @@ typedef struct aeroserv_adaptive_envelope {
  */
 AEROSERV_API aeroserv_status aeroserv_adaptive_get_envelope(const aeroserv_adaptive *a,
                                                             aeroserv_adaptive_envelope *e);
+
+/**
+ * @brief The pitch envelope per pitch period of the record so far: @p env[p] = max |alpha|
+ *        over the step records with t in (p P, (p + 1) P], P = 2 pi / omega_alpha (rad);
+ *        a period without a record holds 0. The figure an ensemble's envelope table is
+ *        made of (closedloop.h, aeroserv_closedloop_ensemble).
+ * @param[in]  a the loop.
+ * @param[out] env at most @p cap values (NULL accepted when @p cap is 0).
+ * @param[in]  cap entries of @p env.
+ * @param[out] n the periods the record reaches, ceil(t_end / P) (may exceed @p cap: call
+ *             again with a larger buffer).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL a or n, cap < 0, env NULL with cap > 0).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_get_period_envelope(const aeroserv_adaptive *a, double *env,
+                                                                   long cap, long *n);
 
 /** @brief What the actuator of the record must deliver, in coefficients (docs/closed-loop.md,
  *  "Actuator loads"). The flap is kinematic: the actuator balances the aerodynamic hinge

@@ -179,6 +179,139 @@ AEROSERV_API aeroserv_adaptive *aeroserv_closedloop_get_adaptive(const aeroserv_
 /** @brief The coupled system (borrowed, alive as long as the run). @since 0.3 */
 AEROSERV_API aeroserv_coupled *aeroserv_closedloop_get_coupled(const aeroserv_closedloop *r);
 
+/* ---- ensembles ---------------------------------------------------------------------------- */
+
+/**
+ * @defgroup closedloop_ensemble Closed-loop ensembles
+ * An adaptive loop with saturation amplifies small differences, so one run of it is judged
+ * by an ensemble: the same case run with N learning-excitation seeds
+ * (aeroserv_adaptive_params.seed). The ensemble takes one run's result at a time, in any
+ * order (from threads or MPI ranks), and gives the count of verdicts, the mean, spread,
+ * standard error and range of the envelope figures, and the envelope's statistics per
+ * pitch period (docs/closed-loop.md §4, "Ensembles"). What `aeroserv closedloop --seeds N` prints and
+ * writes comes from it.
+ * @{
+ */
+
+/** @brief Mean, spread and range of one figure over the members of an ensemble. */
+typedef struct aeroserv_closedloop_stat {
+    long n;           /**< members it is over */
+    double mean;      /**< their mean (0 when n = 0) */
+    double sd;        /**< sample standard deviation, n - 1 in the denominator (0 when n < 2) */
+    double std_error; /**< sd / sqrt(n) (0 when n < 2) */
+    double min;       /**< smallest (0 when n = 0) */
+    double max;       /**< largest (0 when n = 0) */
+} aeroserv_closedloop_stat;
+
+/** @brief One run of an ensemble, as aeroserv_closedloop_ensemble_add() takes it. */
+typedef struct aeroserv_closedloop_member {
+    size_t struct_size;                  /**< set by the caller to sizeof */
+    long seed;                           /**< its learning-excitation seed; unique in an ensemble */
+    int failed;                          /**< 1: a step of the run failed; its envelope is that of the
+                                              record up to the failure and its verdict is not counted */
+    aeroserv_adaptive_envelope envelope; /**< aeroserv_closedloop_result.envelope */
+    long steps;                          /**< flow steps done */
+    long inner_total;                    /**< dual time: inner iterations of all steps */
+    long unconverged;                    /**< dual time: steps that stopped at the inner cap */
+    double wall_s;                       /**< the run's wall time, s (the caller's measure; summed only) */
+    long n_periods;                      /**< entries of period_max */
+    const double *period_max;            /**< max |alpha| per pitch period (aeroserv_adaptive_get_period_envelope()),
+                                              rad; copied by add; from get_member, owned by the ensemble */
+} aeroserv_closedloop_member;
+
+/** @brief The figures over an ensemble's members (aeroserv_closedloop_ensemble_get_summary()). */
+typedef struct aeroserv_closedloop_ensemble_summary {
+    size_t struct_size;        /**< set by the caller to sizeof; the library writes only fields inside it */
+    long members;              /**< runs added */
+    long suppressed;           /**< verdicts AEROSERV_ADAPTIVE_SUPPRESSED */
+    long not_suppressed;       /**< verdicts AEROSERV_ADAPTIVE_NOT_SUPPRESSED */
+    long undecided;            /**< verdicts UNDECIDED_EARLY or UNDECIDED_SHORT */
+    long failed;               /**< runs with a failed step */
+    long steps;                /**< flow steps, summed over all runs */
+    long inner_total;          /**< inner iterations, summed over all runs */
+    long unconverged;          /**< steps at the inner cap, summed over all runs */
+    double wall_s;             /**< wall time, s, summed over all runs */
+    /* over the runs that did not fail: */
+    aeroserv_closedloop_stat before;          /**< envelope.before, rad */
+    aeroserv_closedloop_stat first_after;     /**< envelope.first_after, rad */
+    aeroserv_closedloop_stat last;            /**< envelope.last, rad */
+    aeroserv_closedloop_stat last_over_first; /**< envelope.last / envelope.first_after */
+    aeroserv_closedloop_stat t_half;          /**< envelope.t_half, pitch periods, over the runs that halved */
+} aeroserv_closedloop_ensemble_summary;
+
+/** @brief Opaque ensemble of closed-loop runs. */
+typedef struct aeroserv_closedloop_ensemble aeroserv_closedloop_ensemble;
+
+/**
+ * @brief An empty ensemble.
+ * @param[out] out new ensemble, NULL on failure.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL out); AEROSERV_ERR_NO_MEMORY. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_create(aeroserv_closedloop_ensemble **out);
+
+/** @brief Destroy (NULL accepted). @param[in] e ensemble. @since 0.3 */
+AEROSERV_API void aeroserv_closedloop_ensemble_destroy(aeroserv_closedloop_ensemble *e);
+
+/** @brief Latest failure text. @param[in] e ensemble. @since 0.3 */
+AEROSERV_API const char *aeroserv_closedloop_ensemble_last_error(const aeroserv_closedloop_ensemble *e);
+
+/**
+ * @brief Add one run (copied, its period_max too). Members are kept in the order of their
+ *        seeds, whatever the order they come in, so the figures do not depend on it.
+ * @param[in,out] e ensemble. @param[in] m the run.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small, n_periods < 0,
+ *         period_max NULL with n_periods > 0, a seed already added, a non-finite figure);
+ *         AEROSERV_ERR_NO_MEMORY. A refusal leaves the ensemble as it was. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_add(aeroserv_closedloop_ensemble *e,
+                                                              const aeroserv_closedloop_member *m);
+
+/**
+ * @brief Add a run as it stands: its seed, its result's envelope and counts and its
+ *        envelope per pitch period, read from @p run.
+ * @param[in,out] e ensemble. @param[in] run the run (completed, stopped or failed).
+ * @param[in] failed 1 when a step of the run failed (the status aeroserv_closedloop_run() returned).
+ * @param[in] wall_s its wall time, s (>= 0).
+ * @return as aeroserv_closedloop_ensemble_add(). @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_add_run(aeroserv_closedloop_ensemble *e,
+                                                                  const aeroserv_closedloop *run, int failed,
+                                                                  double wall_s);
+
+/** @brief Members added. @param[in] e ensemble (NULL: 0). @note Const getter. @since 0.3 */
+AEROSERV_API long aeroserv_closedloop_ensemble_get_member_count(const aeroserv_closedloop_ensemble *e);
+
+/**
+ * @brief Member @p i in the order of the seeds (0 .. count - 1). Its period_max points into
+ *        the ensemble, valid until the next add or destroy.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small, i out of range).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_get_member(const aeroserv_closedloop_ensemble *e, long i,
+                                                                     aeroserv_closedloop_member *m);
+
+/**
+ * @brief The verdicts, the summed counts and the statistics of the envelope figures.
+ * @param[in] e ensemble. @param[out] s the summary (set s->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG. @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_get_summary(const aeroserv_closedloop_ensemble *e,
+                                                                      aeroserv_closedloop_ensemble_summary *s);
+
+/** @brief Pitch periods of the longest member's record (NULL: 0). @note Const getter. @since 0.3 */
+AEROSERV_API long aeroserv_closedloop_ensemble_get_period_count(const aeroserv_closedloop_ensemble *e);
+
+/**
+ * @brief The statistics of the envelope of pitch period @p p (t in (p P, (p + 1) P]) over the
+ *        members whose record reaches it (a failed run's up to its failure), rad.
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, p out of range). @note Const getter.
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_closedloop_ensemble_get_period_stat(const aeroserv_closedloop_ensemble *e,
+                                                                          long p, aeroserv_closedloop_stat *s);
+
+/** @} */
+
 #ifdef __cplusplus
 }
 #endif

@@ -147,6 +147,26 @@ aeroserv_status aeroserv_adaptive_get_envelope(const aeroserv_adaptive *a, aeros
     return AEROSERV_OK;
 }
 
+aeroserv_status aeroserv_adaptive_get_period_envelope(const aeroserv_adaptive *a, double *env, long cap, long *n)
+{
+    if (!a || !n || cap < 0 || (!env && cap > 0)) return AEROSERV_ERR_INVALID_ARG;
+    const double P = 2 * PI / a->omega_alpha;
+    const long nw = a->nstep;
+    const aeroserv_adaptive_step_record *w = a->steps;
+    /* period p holds t in (pP, (p+1)P]; 1e-9 of a period absorbs the rounding of t = k dt */
+    long np = nw ? (long)ceil(w[nw - 1].t / P - 1e-9) : 0;
+    if (np < 0) np = 0;
+    *n = np;
+    const long m = np < cap ? np : cap;
+    for (long p = 0; p < m; p++) env[p] = 0;
+    for (long i = 0; i < nw; i++) {
+        long p = (long)ceil(w[i].t / P - 1e-9) - 1;
+        if (p < 0) p = 0;
+        if (p < m) env[p] = fmax(env[p], fabs(w[i].alpha));
+    }
+    return AEROSERV_OK;
+}
+
 void aeroserv_adaptive_params_init(aeroserv_adaptive_params *p)
 {
     if (!p) return;
@@ -678,6 +698,8 @@ double aeroserv_adaptive_get_sampling_time(const aeroserv_adaptive *a) { return 
 long aeroserv_adaptive_get_steps_per_sample(const aeroserv_adaptive *a) { return a ? a->nps : 0; }
 
 double aeroserv_adaptive_get_cutoff(const aeroserv_adaptive *a) { return a ? a->cutoff : 0.0; }
+
+unsigned long aeroserv_adaptive_get_seed(const aeroserv_adaptive *a) { return a ? a->p.seed : 0; }
 
 double aeroserv_adaptive_get_filter_interval(const aeroserv_adaptive *a)
 {

@@ -167,6 +167,40 @@ static void test_restart(void **state)
     aeroserv_closedloop_destroy(b);
     rig_free(&rb);
 
+    /* the envelope per pitch period: ceil(t_end / P) periods, each the max |alpha| of its records */
+    const double P = 2 * PI / ra.wa;
+    long np = -1;
+    assert_int_equal(aeroserv_adaptive_get_period_envelope(ada, NULL, 0, &np), AEROSERV_OK);
+    assert_int_equal(np, (long)ceil(wa_[63].t / P - 1e-9));
+    assert_true(np >= 2);
+    double per[64], want[64] = {0};
+    long np2 = 0;
+    assert_int_equal(aeroserv_adaptive_get_period_envelope(ada, per, 64, &np2), AEROSERV_OK);
+    assert_int_equal(np2, np);
+    for (long i = 0; i < 64; i++) {
+        long k = (long)ceil(wa_[i].t / P - 1e-9) - 1;
+        if (fabs(wa_[i].alpha) > want[k < 0 ? 0 : k]) want[k < 0 ? 0 : k] = fabs(wa_[i].alpha);
+    }
+    for (long k = 0; k < np; k++) assert_true(per[k] == want[k]);
+    assert_true(per[np - 1] <= ra_res.envelope.last || per[np - 1] == 0); /* the last period lies within the last P */
+    assert_int_equal(aeroserv_adaptive_get_period_envelope(ada, NULL, 3, &np2), AEROSERV_ERR_INVALID_ARG);
+    /* the run as an ensemble member: its seed, counts and periods */
+    aeroserv_closedloop_ensemble *ens = NULL;
+    assert_int_equal(aeroserv_closedloop_ensemble_create(&ens), AEROSERV_OK);
+    assert_int_equal(aeroserv_closedloop_ensemble_add_run(ens, a, 0, 1.5), AEROSERV_OK);
+    aeroserv_closedloop_member m = {.struct_size = sizeof m};
+    assert_int_equal(aeroserv_closedloop_ensemble_get_member(ens, 0, &m), AEROSERV_OK);
+    assert_int_equal(m.seed, (long)ap.seed);
+    assert_int_equal(m.steps, 64);
+    assert_int_equal(m.inner_total, ra_res.inner_total);
+    assert_int_equal(m.n_periods, np);
+    assert_memory_equal(m.period_max, per, (size_t)np * sizeof *per);
+    assert_memory_equal(&m.envelope, &ra_res.envelope, sizeof m.envelope);
+    assert_int_equal(aeroserv_closedloop_ensemble_add_run(ens, a, 0, 1.5), AEROSERV_ERR_INVALID_ARG); /* seed twice */
+    assert_non_null(strstr(aeroserv_closedloop_ensemble_last_error(ens), "added twice"));
+    assert_int_equal(aeroserv_closedloop_ensemble_get_member_count(ens), 1);
+    aeroserv_closedloop_ensemble_destroy(ens);
+
     /* a loop checkpoint written without the run's counts (another program's blob) */
     assert_int_equal(aeroserv_adaptive_checkpoint_write(aeroserv_closedloop_get_adaptive(a), path, "a longer blob of "
                                                         "another program", 33),
@@ -187,11 +221,114 @@ static void test_restart(void **state)
     remove(mid);
 }
 
+/* Members of known figures, added out of order: the seeds' order, the verdicts, the sample
+ * statistics (failed runs out of the figures, in the periods up to their failure). */
+static aeroserv_closedloop_member synthetic(long seed, int verdict, double before, double first, double last,
+                                            double t_half, const double *per, long n_per)
+{
+    aeroserv_closedloop_member m;
+    memset(&m, 0, sizeof m);
+    m.struct_size = sizeof m;
+    m.seed = seed;
+    m.envelope.struct_size = sizeof m.envelope;
+    m.envelope.verdict = verdict;
+    m.envelope.before = before;
+    m.envelope.first_after = first;
+    m.envelope.last = last;
+    m.envelope.t_half = t_half;
+    m.steps = 100;
+    m.inner_total = 1000 + seed;
+    m.unconverged = seed;
+    m.wall_s = 0.5;
+    m.period_max = per;
+    m.n_periods = n_per;
+    return m;
+}
+
+static void test_ensemble_statistics(void **state)
+{
+    (void)state;
+    aeroserv_closedloop_ensemble *e = NULL;
+    assert_int_equal(aeroserv_closedloop_ensemble_create(&e), AEROSERV_OK);
+    const double p1[3] = {1, 2, 3}, p2[3] = {3, 4, 5}, p3[2] = {5, 9}, p4[4] = {2, 2, 2, 2};
+    aeroserv_closedloop_member a = synthetic(12, AEROSERV_ADAPTIVE_SUPPRESSED, 1.0, 2.0, 0.5, 3.0, p1, 3);
+    aeroserv_closedloop_member b = synthetic(10, AEROSERV_ADAPTIVE_NOT_SUPPRESSED, 3.0, 4.0, 4.0, -1, p2, 3);
+    aeroserv_closedloop_member c = synthetic(11, AEROSERV_ADAPTIVE_SUPPRESSED, 2.0, 6.0, 1.0, 5.0, p3, 2);
+    aeroserv_closedloop_member d = synthetic(13, AEROSERV_ADAPTIVE_NOT_SUPPRESSED, 99, 99, 99, 1.0, p4, 4);
+    d.failed = 1;
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &a), AEROSERV_OK);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &b), AEROSERV_OK);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &c), AEROSERV_OK);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &d), AEROSERV_OK);
+    /* refusals leave it as it was */
+    aeroserv_closedloop_member bad = synthetic(14, 0, NAN, 1, 1, -1, p1, 3);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &bad), AEROSERV_ERR_INVALID_ARG);
+    bad = synthetic(14, 0, 1, 1, 1, -1, NULL, 3);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &bad), AEROSERV_ERR_INVALID_ARG);
+    bad = synthetic(11, 0, 1, 1, 1, -1, p1, 3);
+    assert_int_equal(aeroserv_closedloop_ensemble_add(e, &bad), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_member_count(e), 4);
+    aeroserv_closedloop_member m = {.struct_size = sizeof m};
+    for (long i = 0; i < 4; i++) {
+        assert_int_equal(aeroserv_closedloop_ensemble_get_member(e, i, &m), AEROSERV_OK);
+        assert_int_equal(m.seed, 10 + i);
+    }
+    assert_int_equal(aeroserv_closedloop_ensemble_get_member(e, 4, &m), AEROSERV_ERR_INVALID_ARG);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_member(e, 1, &m), AEROSERV_OK);
+    assert_true(m.period_max != p3 && m.period_max[1] == 9); /* copied */
+
+    aeroserv_closedloop_ensemble_summary s = {.struct_size = sizeof s};
+    assert_int_equal(aeroserv_closedloop_ensemble_get_summary(e, &s), AEROSERV_OK);
+    assert_int_equal(s.members, 4);
+    assert_int_equal(s.suppressed, 2);
+    assert_int_equal(s.not_suppressed, 1);
+    assert_int_equal(s.undecided, 0);
+    assert_int_equal(s.failed, 1);
+    assert_int_equal(s.steps, 400);
+    assert_int_equal(s.inner_total, 4046);
+    assert_int_equal(s.unconverged, 46);
+    assert_true(fabs(s.wall_s - 2.0) < 1e-15);
+    /* before: 3, 2, 1 (seeds 10, 11, 12): mean 2, sd 1, std error 1/sqrt 3 */
+    assert_int_equal(s.before.n, 3);
+    assert_true(fabs(s.before.mean - 2.0) < 1e-15 && fabs(s.before.sd - 1.0) < 1e-15);
+    assert_true(fabs(s.before.std_error - 1.0 / sqrt(3.0)) < 1e-15);
+    assert_true(s.before.min == 1.0 && s.before.max == 3.0);
+    /* last / first after: 1, 1/6, 1/4 */
+    assert_true(fabs(s.last_over_first.mean - (1.0 + 1.0 / 6 + 0.25) / 3) < 1e-15);
+    /* t_half over the two that halved (not the failed one): 3 and 5 */
+    assert_int_equal(s.t_half.n, 2);
+    assert_true(fabs(s.t_half.mean - 4.0) < 1e-15 && fabs(s.t_half.sd - sqrt(2.0)) < 1e-15);
+    /* periods: the longest member's 4; period 1 over 4 members (2, 4, 9, 2): mean 4.25;
+     * period 3 over the failed run only (its record up to the failure) */
+    assert_int_equal(aeroserv_closedloop_ensemble_get_period_count(e), 4);
+    aeroserv_closedloop_stat ps;
+    assert_int_equal(aeroserv_closedloop_ensemble_get_period_stat(e, 1, &ps), AEROSERV_OK);
+    assert_int_equal(ps.n, 4);
+    assert_true(fabs(ps.mean - 4.25) < 1e-15 && ps.min == 2 && ps.max == 9);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_period_stat(e, 3, &ps), AEROSERV_OK);
+    assert_int_equal(ps.n, 1);
+    assert_true(ps.mean == 2 && ps.sd == 0 && ps.std_error == 0);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_period_stat(e, 4, &ps), AEROSERV_ERR_INVALID_ARG);
+    aeroserv_closedloop_ensemble_destroy(e);
+
+    /* empty: zeros */
+    assert_int_equal(aeroserv_closedloop_ensemble_create(&e), AEROSERV_OK);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_summary(e, &s), AEROSERV_OK);
+    assert_int_equal(s.members, 0);
+    assert_int_equal(s.last.n, 0);
+    assert_true(s.last.mean == 0 && s.last.sd == 0);
+    assert_int_equal(aeroserv_closedloop_ensemble_get_period_count(e), 0);
+    aeroserv_closedloop_ensemble_destroy(e);
+    assert_int_equal(aeroserv_closedloop_ensemble_create(NULL), AEROSERV_ERR_INVALID_ARG);
+    aeroserv_closedloop_ensemble_destroy(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_step_choice_and_refusals),
         cmocka_unit_test(test_restart),
+        cmocka_unit_test(test_ensemble_statistics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
