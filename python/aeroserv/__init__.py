@@ -18,12 +18,13 @@ from ._lib import AeroservError, NotConvergedError, Params, ffi, lib
 from ._geometry import Airfoil, Mesh
 from ._case import Case
 from ._flow import FIELDS, Coupled, Deformer, Flow, Structure, VtuSeries
-from ._control import (PHASE, RESPONSE, VERDICT, Actuator, ClosedLoop, ControlInput, Controller, Estimator,
-                       Filter, FlutterSearch, Forced, OpenLoop, classify, linflutter, pk_sweep, theodorsen)
+from ._control import (PHASE, RESPONSE, VERDICT, Actuator, ClosedLoop, ControlInput, Controller, Ensemble,
+                       Estimator, Filter, FlutterSearch, Forced, OpenLoop, classify, linflutter, pk_sweep, theodorsen)
 
 __version__ = ffi.string(lib.aeroserv_version_string()).decode()
 
 __all__ = ["AeroservError", "NotConvergedError", "Params", "Airfoil", "Mesh", "Case", "Flow", "VtuSeries",
            "Structure", "Deformer", "Coupled", "Filter", "Actuator", "Estimator", "Controller", "ClosedLoop",
-           "ControlInput", "OpenLoop", "Forced", "FlutterSearch", "linflutter", "pk_sweep", "theodorsen", "classify",
+           "Ensemble", "ControlInput", "OpenLoop", "Forced", "FlutterSearch", "linflutter", "pk_sweep", "theodorsen",
+           "classify",
            "FIELDS", "RESPONSE", "VERDICT", "PHASE", "__version__"]

@@ -308,11 +308,92 @@ class ClosedLoop(_Run):
         return _records(lambda i, rec: lib.aeroserv_adaptive_get_step_record(a, i, rec), n,
                         "aeroserv_adaptive_step_record")
 
+    def period_envelope(self):
+        """max |alpha| (rad) over each pitch period p (t in (pP, (p+1)P]) of the record so far."""
+        a = lib.aeroserv_closedloop_get_adaptive(self._p())
+        n = ffi.new("long *")
+        self._check(lib.aeroserv_adaptive_get_period_envelope(a, ffi.NULL, 0, n))
+        out = np.zeros(n[0])
+        self._check(lib.aeroserv_adaptive_get_period_envelope(a, dptr(out), n[0], n))
+        return out
+
     def checkpoint_write(self, path):
         self._check(lib.aeroserv_closedloop_checkpoint_write(self._p(), str(path).encode()))
 
     def checkpoint_read(self, path):
         self._check(lib.aeroserv_closedloop_checkpoint_read(self._p(), str(path).encode()))
+
+
+def _stat(s):
+    return {f: getattr(s, f) for f, _ in ffi.typeof(s).fields}
+
+
+class Ensemble(Handle):
+    """Closed-loop runs of several learning-excitation seeds: ``add(run)`` after each run
+    (any order), then ``summary()`` (the verdict counts and the mean, sd, std_error, min and
+    max of the envelope figures, in radians), ``members()`` (in the order of the seeds) and
+    ``periods()`` (the envelope's statistics per pitch period) -- what ``aeroserv
+    closedloop --seeds N`` reports."""
+
+    _destroy = "aeroserv_closedloop_ensemble_destroy"
+    _last_error = "aeroserv_closedloop_ensemble_last_error"
+
+    def __init__(self):
+        out = ffi.new("aeroserv_closedloop_ensemble **")
+        st = lib.aeroserv_closedloop_ensemble_create(out)
+        if st != lib.AEROSERV_OK:
+            raise error(st, "ensemble")
+        super().__init__(out[0])
+
+    def add(self, run, failed=False, wall_s=0.0):
+        """Add a ClosedLoop run as it stands (``failed``: a step of it failed)."""
+        self._check(lib.aeroserv_closedloop_ensemble_add_run(self._p(), run._p(), 1 if failed else 0, float(wall_s)))
+
+    def __len__(self):
+        return int(lib.aeroserv_closedloop_ensemble_get_member_count(self._p()))
+
+    def members(self):
+        """One dict a run: seed, failed, verdict (a word), envelope, steps, inner_total,
+        unconverged, wall_s, period_max (a NumPy array, rad)."""
+        out = []
+        m = ffi.new("aeroserv_closedloop_member *")
+        for i in range(len(self)):
+            m.struct_size = ffi.sizeof("aeroserv_closedloop_member")
+            self._check(lib.aeroserv_closedloop_ensemble_get_member(self._p(), i, m))
+            d = {f: getattr(m, f) for f in ("seed", "steps", "inner_total", "unconverged", "wall_s")}
+            d["failed"] = bool(m.failed)
+            d["envelope"] = {f: getattr(m.envelope, f) for f, _ in ffi.typeof(m.envelope).fields
+                             if f != "struct_size"}
+            d["verdict"] = "failed" if m.failed else VERDICT.get(m.envelope.verdict, "unknown")
+            d["period_max"] = np.array([m.period_max[p] for p in range(m.n_periods)])
+            out.append(d)
+        return out
+
+    def summary(self):
+        """The verdict counts, the summed counts and the statistics (dicts of n, mean, sd,
+        std_error, min, max) of before, first_after, last (rad), last_over_first and t_half
+        (pitch periods, over the runs that halved)."""
+        s = ffi.new("aeroserv_closedloop_ensemble_summary *")
+        s.struct_size = ffi.sizeof("aeroserv_closedloop_ensemble_summary")
+        self._check(lib.aeroserv_closedloop_ensemble_get_summary(self._p(), s))
+        d = {}
+        for f, _ in ffi.typeof(s[0]).fields:
+            if f == "struct_size":
+                continue
+            v = getattr(s, f)
+            d[f] = _stat(v) if isinstance(v, ffi.CData) else v
+        return d
+
+    def periods(self):
+        """The envelope per pitch period over the runs that reach it: a dict of NumPy arrays
+        n, mean, sd, std_error, min, max (rad)."""
+        n = int(lib.aeroserv_closedloop_ensemble_get_period_count(self._p()))
+        st = ffi.new("aeroserv_closedloop_stat *")
+        rows = []
+        for p in range(n):
+            self._check(lib.aeroserv_closedloop_ensemble_get_period_stat(self._p(), p, st))
+            rows.append(_stat(st[0]))
+        return {f: np.array([r[f] for r in rows]) for f in ("n", "mean", "sd", "std_error", "min", "max")}
 
 
 class OpenLoop(_Run):

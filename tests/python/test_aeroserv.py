@@ -170,6 +170,39 @@ def test_a_failing_law_raises_its_exception(coarse):
     assert list(run.samples()["k"]) == list(range(6))  # the samples before the failing one are kept
 
 
+def test_ensemble_of_seeds(coarse):
+    """Two seeds' runs, added out of order: kept in seed order, the figures are theirs."""
+    runs = {}
+    for seed in (4, 3):
+        case = aeroserv.Case(os.path.join(SRC, "cases", "demo_suppression.ini"),
+                             dict(COARSE, **{"control.samples": 30, "control.learning": 4, "control.disturb_after": 10,
+                                             "control.dual_max_inner": 10, "steady.orders": 3, "control.seed": seed}))
+        runs[seed] = aeroserv.ClosedLoop.from_case(case)
+        runs[seed].run()
+    ens = aeroserv.Ensemble()
+    for seed in (4, 3):
+        ens.add(runs[seed], wall_s=1.0)
+    with pytest.raises(aeroserv.AeroservError, match="added twice"):
+        ens.add(runs[3])
+    m = ens.members()
+    assert len(ens) == 2 and [x["seed"] for x in m] == [3, 4]
+    for x in m:
+        r = runs[x["seed"]].result()
+        assert x["envelope"]["last"] == r["envelope"]["last"] and x["verdict"] == r["verdict"]
+        assert np.array_equal(x["period_max"], runs[x["seed"]].period_envelope())
+        assert len(x["period_max"]) >= 2
+    s = ens.summary()
+    assert s["members"] == 2 and s["suppressed"] + s["not_suppressed"] + s["undecided"] == 2 and s["failed"] == 0
+    assert s["wall_s"] == 2.0
+    last = [x["envelope"]["last"] for x in m]
+    assert s["last"]["mean"] == pytest.approx(np.mean(last), rel=1e-14)
+    assert s["last"]["sd"] == pytest.approx(np.std(last, ddof=1), rel=1e-12)
+    p = ens.periods()
+    k = min(len(x["period_max"]) for x in m)
+    assert np.array_equal(p["max"][:k], np.maximum(m[0]["period_max"][:k], m[1]["period_max"][:k]))
+    assert list(p["n"][:k]) == [2] * k
+
+
 def test_open_loop_from_a_case():
     case = aeroserv.Case(os.path.join(SRC, "cases", "demo_suppression.ini"),
                          dict(COARSE, **{"openloop.periods": 2, "openloop.steps_per_period": 16,
