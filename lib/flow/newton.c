@@ -14,6 +14,8 @@
  * any number of threads. */
 #include <cblas.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -366,6 +368,47 @@ static void jac_vec(aeroserv_flow *f, const aeroserv__flow_sys *sys, const doubl
             out[NB * i + c] = (f->res[c][i] - k->rb[NB * i + c]) * ie + k->ptd[i] * z[NB * i + c];
 }
 
+/* GMRES column j: vn = V[j + 1] holds the operator applied to V[j]; orthogonalise it
+ * against V[0..j] (modified Gram-Schmidt), normalise it, apply the earlier rotations to
+ * column j of H (m columns, row major), make rotation j (k->cs, k->sn) and rotate k->g.
+ * Returns the norm of vn before normalising (0: a breakdown, the space is exhausted). */
+static double gmres_column(aeroserv__nk *k, double *V, double *H, size_t n4, int m, int j)
+{
+    double *vn = V + (size_t)(j + 1) * n4;
+    for (int i = 0; i <= j; i++) { /* modified Gram-Schmidt */
+        double hij = dot(vn, V + (size_t)i * n4, n4);
+        H[(size_t)i * (size_t)m + (size_t)j] = hij;
+        cblas_daxpy((blasint)n4, -hij, V + (size_t)i * n4, 1, vn, 1);
+    }
+    double hn = sqrt(dot(vn, vn, n4));
+    H[(size_t)(j + 1) * (size_t)m + (size_t)j] = hn;
+    if (hn > 0) cblas_dscal((blasint)n4, 1.0 / hn, vn, 1);
+    for (int i = 0; i < j; i++) { /* earlier rotations */
+        double a = H[(size_t)i * (size_t)m + (size_t)j], b = H[(size_t)(i + 1) * (size_t)m + (size_t)j];
+        H[(size_t)i * (size_t)m + (size_t)j] = k->cs[i] * a + k->sn[i] * b;
+        H[(size_t)(i + 1) * (size_t)m + (size_t)j] = -k->sn[i] * a + k->cs[i] * b;
+    }
+    double a = H[(size_t)j * (size_t)m + (size_t)j], b = H[(size_t)(j + 1) * (size_t)m + (size_t)j];
+    double rr = hypot(a, b);
+    k->cs[j] = rr > 0 ? a / rr : 1.0;
+    k->sn[j] = rr > 0 ? b / rr : 0.0;
+    H[(size_t)j * (size_t)m + (size_t)j] = rr;
+    H[(size_t)(j + 1) * (size_t)m + (size_t)j] = 0;
+    k->g[j + 1] = -k->sn[j] * k->g[j];
+    k->g[j] = k->cs[j] * k->g[j];
+    return hn;
+}
+
+/* y of the least-squares problem after j columns: back substitution in H (m columns). */
+static void gmres_solve_y(aeroserv__nk *k, const double *H, int m, int j)
+{
+    for (int i = j - 1; i >= 0; i--) {
+        double t = k->g[i];
+        for (int q = i + 1; q < j; q++) t -= H[(size_t)i * (size_t)m + (size_t)q] * k->y[q];
+        k->y[i] = t / H[(size_t)i * (size_t)m + (size_t)i];
+    }
+}
+
 aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl,
                                           const aeroserv__nk_opts *o, aeroserv__nk_stats *st)
 {
@@ -413,27 +456,7 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         ilu_solve(k, k->r0, k->z);
         jac_vec(f, sys, k->z, vn);
         for (size_t q = 0; q < n4; q++) vn[q] /= f->vol[q / NB];
-        for (int i = 0; i <= j; i++) { /* modified Gram-Schmidt */
-            double hij = dot(vn, V + (size_t)i * n4, n4);
-            H[(size_t)i * (size_t)m + (size_t)j] = hij;
-            cblas_daxpy((blasint)n4, -hij, V + (size_t)i * n4, 1, vn, 1);
-        }
-        double hn = sqrt(dot(vn, vn, n4));
-        H[(size_t)(j + 1) * (size_t)m + (size_t)j] = hn;
-        if (hn > 0) cblas_dscal((blasint)n4, 1.0 / hn, vn, 1);
-        for (int i = 0; i < j; i++) { /* earlier rotations */
-            double a = H[(size_t)i * (size_t)m + (size_t)j], b = H[(size_t)(i + 1) * (size_t)m + (size_t)j];
-            H[(size_t)i * (size_t)m + (size_t)j] = k->cs[i] * a + k->sn[i] * b;
-            H[(size_t)(i + 1) * (size_t)m + (size_t)j] = -k->sn[i] * a + k->cs[i] * b;
-        }
-        double a = H[(size_t)j * (size_t)m + (size_t)j], b = H[(size_t)(j + 1) * (size_t)m + (size_t)j];
-        double rr = hypot(a, b);
-        k->cs[j] = rr > 0 ? a / rr : 1.0;
-        k->sn[j] = rr > 0 ? b / rr : 0.0;
-        H[(size_t)j * (size_t)m + (size_t)j] = rr;
-        H[(size_t)(j + 1) * (size_t)m + (size_t)j] = 0;
-        k->g[j + 1] = -k->sn[j] * k->g[j];
-        k->g[j] = k->cs[j] * k->g[j];
+        const double hn = gmres_column(k, V, H, n4, m, j);
         st->lin_drop = fabs(k->g[j + 1]) / beta;
         if (st->lin_drop <= o->krylov_tol || !(hn > 0)) {
             j++;
@@ -441,11 +464,7 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         }
     }
     st->krylov = j;
-    for (int i = j - 1; i >= 0; i--) { /* back substitution */
-        double t = k->g[i];
-        for (int q = i + 1; q < j; q++) t -= H[(size_t)i * (size_t)m + (size_t)q] * k->y[q];
-        k->y[i] = t / H[(size_t)i * (size_t)m + (size_t)i];
-    }
+    gmres_solve_y(k, H, m, j);
     /* V y: the basis is column major, n4 x j */
     cblas_dgemv(CblasColMajor, CblasNoTrans, (blasint)n4, j, 1.0, V, (blasint)n4, k->y, 1, 0.0, k->r0, 1);
     for (size_t q = 0; q < n4; q++) k->r0[q] *= f->vol[q / NB];
@@ -537,4 +556,151 @@ void aeroserv__flow_first_order_residual(aeroserv_flow *f, const aeroserv__flow_
     if (sys->dt > 0)
         for (size_t i = 0; i < nn; i++)
             for (int c = 0; c < 4; c++) out[NB * i + c] += sys->ca / sys->dt * f->vol[i] * w[c][i];
+}
+
+/* ---- measurement hooks (bench/petsc_compare: this solver against PETSc) ---- */
+
+/* declared here, not in flow_internal.h: only bench/petsc_compare/dump_system.c uses them */
+aeroserv_status aeroserv__flow_nk_dump(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl, const char *path);
+aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *col, const double *a, const double *b,
+                                         int m, double tol, int reps, double (*now)(void), double sec[4], double *x,
+                                         int *iters, double *drop);
+
+/* Writes the block system of a Newton-Krylov iteration at f->w and pseudo-time CFL number
+ * cfl as GMRES sees it: the first-order matrix A (pseudo-time and physical-time diagonals
+ * included) and the right-hand side -R*, both rows scaled by 1/V_i. f->res and the spectral
+ * radii must be those of f->w, as for aeroserv__flow_nk_iterate. Binary, native byte order:
+ * int64 n (nodes), int64 nnz (blocks), int32 row_start[n + 1], int32 col[nnz] (sorted, the
+ * node numbering), double blocks[16 nnz] (4x4, row major), double rhs[4 n] (interleaved). */
+aeroserv_status aeroserv__flow_nk_dump(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl, const char *path)
+{
+    aeroserv_status s = nk_alloc(f, f->nk ? f->nk->m : 2);
+    if (s != AEROSERV_OK) return s;
+    aeroserv__nk *k = f->nk;
+    const size_t nn = f->nn;
+    for (size_t i = 0; i < nn; i++) k->ptd[i] = f->lam[i] / cfl;
+    assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return aeroserv__fail(&f->err, AEROSERV_ERR_IO, "Newton-Krylov dump: cannot open %s", path);
+    int64_t hdr[2] = {(int64_t)nn, (int64_t)k->nnz};
+    int ok = fwrite(hdr, sizeof hdr, 1, fp) == 1 && fwrite(k->rs, sizeof(int), nn + 1, fp) == nn + 1 &&
+             fwrite(k->col, sizeof(int), k->nnz, fp) == k->nnz;
+    double blk[BS], rhs[NB];
+    for (size_t i = 0; i < nn && ok; i++)
+        for (int q = k->rs[i]; q < k->rs[i + 1] && ok; q++) {
+            for (int c = 0; c < BS; c++) blk[c] = k->a[(size_t)q * BS + (size_t)c] / f->vol[i];
+            ok = fwrite(blk, sizeof blk, 1, fp) == 1;
+        }
+    for (size_t i = 0; i < nn && ok; i++) {
+        for (int c = 0; c < NB; c++) rhs[c] = -f->res[c][i] / f->vol[i];
+        ok = fwrite(rhs, sizeof rhs, 1, fp) == 1;
+    }
+    if (fclose(fp) != 0) ok = 0;
+    return ok ? AEROSERV_OK : aeroserv__fail(&f->err, AEROSERV_ERR_IO, "Newton-Krylov dump: cannot write %s", path);
+}
+
+static void bench_matvec(size_t nn, const int *rs, const int *col, const double *a, const double *x, double *y)
+{
+    for (size_t i = 0; i < nn; i++) { /* y = A x */
+        double t[4] = {0, 0, 0, 0};
+        for (int q = rs[i]; q < rs[i + 1]; q++) bmv_sub(a + (size_t)q * BS, x + NB * (size_t)col[q], t);
+        for (int c = 0; c < 4; c++) y[NB * i + c] = -t[c];
+    }
+}
+
+/* This file's block ILU(0) and GMRES(m) on an explicit system A x = b as the dump above
+ * writes it: GMRES as in aeroserv__flow_nk_iterate (right preconditioned, from x = 0, one
+ * cycle of at most m iterations, modified Gram-Schmidt, stops at |r| <= tol |b|) with the
+ * matrix-free product replaced by the product with A. reps factorisations (each from a copy
+ * of A, the copy timed apart), reps solves, then reps applications of the ILU alone and
+ * reps products with A alone, timed with now(): sec[0] seconds per factorisation, sec[1]
+ * per solve, sec[2] per ILU application, sec[3] per product. x: the solution; *iters, *drop: GMRES iterations and
+ * the residual drop GMRES reports. AEROSERV_ERR_NOT_CONVERGED on a singular pivot. */
+aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *col, const double *a, const double *b,
+                                         int m, double tol, int reps, double (*now)(void), double sec[4], double *x,
+                                         int *iters, double *drop)
+{
+    aeroserv__nk k;
+    memset(&k, 0, sizeof k);
+    const size_t nnz = (size_t)rs[nn], n4 = NB * nn;
+    k.nn = nn;
+    k.nnz = nnz;
+    k.rs = (int *)rs;
+    k.col = (int *)col;
+    k.diag = aeroserv__malloc_array(nn, sizeof(int));
+    k.a = aeroserv__malloc_array(nnz * BS, sizeof(double));
+    k.dinv = aeroserv__malloc_array(nn * BS, sizeof(double));
+    k.mark = aeroserv__malloc_array(nn, sizeof(int));
+    double *V = aeroserv__malloc_array((size_t)(m + 1) * n4, sizeof(double)), *z = aeroserv__malloc_array(n4, sizeof(double));
+    double *H = aeroserv__calloc_array((size_t)(m + 1) * (size_t)m, sizeof(double));
+    double *g = aeroserv__calloc_array((size_t)m + 1, sizeof(double)), *cs = aeroserv__calloc_array((size_t)m, sizeof(double));
+    double *sn = aeroserv__calloc_array((size_t)m, sizeof(double)), *y = aeroserv__calloc_array((size_t)m, sizeof(double));
+    k.g = g;
+    k.cs = cs;
+    k.sn = sn;
+    k.y = y;
+    aeroserv_status st = AEROSERV_ERR_NO_MEMORY;
+    if (!k.diag || !k.a || !k.dinv || !k.mark || !V || !z || !H || !g || !cs || !sn || !y || reps < 1) goto out;
+    st = AEROSERV_ERR_NOT_CONVERGED;
+    for (size_t i = 0; i < nn; i++) {
+        k.diag[i] = -1;
+        k.mark[i] = -1;
+        for (int q = rs[i]; q < rs[i + 1]; q++)
+            if (col[q] == (int)i) k.diag[i] = q;
+        if (k.diag[i] < 0) goto out;
+    }
+    double t0 = now();
+    for (int r = 0; r < reps; r++) memcpy(k.a, a, nnz * BS * sizeof(double));
+    double t1 = now();
+    for (int r = 0; r < reps; r++) {
+        memcpy(k.a, a, nnz * BS * sizeof(double));
+        if (ilu0(&k) >= 0) goto out;
+    }
+    double t2 = now();
+    sec[0] = ((t2 - t1) - (t1 - t0)) / reps;
+    const double beta = sqrt(dot(b, b, n4));
+    int j = 0;
+    for (int r = 0; r < reps; r++) {
+        memcpy(V, b, n4 * sizeof(double));
+        cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
+        memset(g, 0, (size_t)(m + 1) * sizeof(double));
+        g[0] = beta;
+        *drop = 1.0;
+        for (j = 0; j < m; j++) {
+            double *vn = V + (size_t)(j + 1) * n4;
+            ilu_solve(&k, V + (size_t)j * n4, z);
+            bench_matvec(nn, rs, col, a, z, vn);
+            const double hn = gmres_column(&k, V, H, n4, m, j);
+            *drop = fabs(g[j + 1]) / beta;
+            if (*drop <= tol || !(hn > 0)) {
+                j++;
+                break;
+            }
+        }
+        gmres_solve_y(&k, H, m, j);
+        cblas_dgemv(CblasColMajor, CblasNoTrans, (blasint)n4, j, 1.0, V, (blasint)n4, y, 1, 0.0, z, 1);
+        ilu_solve(&k, z, x);
+    }
+    double t3 = now();
+    sec[1] = (t3 - t2) / reps;
+    for (int r = 0; r < reps; r++) ilu_solve(&k, b, z);
+    double t4 = now();
+    sec[2] = (t4 - t3) / reps;
+    for (int r = 0; r < reps; r++) bench_matvec(nn, rs, col, a, b, z);
+    sec[3] = (now() - t4) / reps;
+    *iters = j;
+    st = AEROSERV_OK;
+out:
+    free(k.diag);
+    free(k.a);
+    free(k.dinv);
+    free(k.mark);
+    free(V);
+    free(z);
+    free(H);
+    free(g);
+    free(cs);
+    free(sn);
+    free(y);
+    return st;
 }
