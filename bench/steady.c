@@ -1,6 +1,7 @@
 /* bench/steady: steady NACA 0012 (M 0.8, alpha 1.25 deg) to 10 orders with the LU-SGS
- * solver and with Newton-Krylov, then 200 iterations of the explicit RK5 scheme to measure the cost per edge and
- * Runge-Kutta stage.
+ * solver, with LU-SGS and agglomeration multigrid (4 coarse levels, V cycles) and with
+ * Newton-Krylov, then 200 iterations of the explicit RK5 scheme to measure the cost per
+ * edge and Runge-Kutta stage.
  *   steady [mesh.su2 | NACA0012:ns:nl] */
 #include "bench_common.h"
 
@@ -13,7 +14,7 @@ typedef struct steady_run {
 } steady_run;
 
 /* A flow from the freestream converged to 10 orders by one scheme. */
-static aeroserv_flow *solve(const aeroserv_flow_params *fp, int scheme, int max_iter, steady_run *out)
+static aeroserv_flow *solve(const aeroserv_flow_params *fp, int scheme, int mg_levels, int max_iter, steady_run *out)
 {
     aeroserv_flow *f = NULL;
     if (aeroserv_flow_create(fp, &f) != AEROSERV_OK) return NULL;
@@ -21,6 +22,7 @@ static aeroserv_flow *solve(const aeroserv_flow_params *fp, int scheme, int max_
     aeroserv_flow_steady_opts_init(&o);
     o.scheme = scheme;
     o.max_iter = max_iter;
+    o.mg_levels = mg_levels;
     double t0 = bench_now();
     out->st = aeroserv_flow_solve_steady(f, &o, &out->r);
     out->t = bench_now() - t0;
@@ -42,10 +44,12 @@ int main(int argc, char **argv)
     fp.mesh = m;
     fp.mach = 0.8;
     fp.alpha_deg = 1.25;
-    steady_run lu, nk;
-    aeroserv_flow *f = solve(&fp, AEROSERV_STEADY_LUSGS, 50000, &lu);
-    aeroserv_flow *fn = solve(&fp, AEROSERV_STEADY_NEWTON, 2000, &nk);
-    if (!f || !fn) return 1;
+    steady_run lu, mg, nk;
+    aeroserv_flow *f = solve(&fp, AEROSERV_STEADY_LUSGS, 0, 50000, &lu);
+    aeroserv_flow *fm = solve(&fp, AEROSERV_STEADY_LUSGS, 4, 50000, &mg);
+    aeroserv_flow *fn = solve(&fp, AEROSERV_STEADY_NEWTON, 0, 2000, &nk);
+    if (!f || !fm || !fn) return 1;
+    aeroserv_flow_destroy(fm);
     aeroserv_flow_destroy(fn);
     /* explicit RK5 cost: 200 iterations from the converged state */
     aeroserv_flow_steady_opts rk;
@@ -65,6 +69,10 @@ int main(int argc, char **argv)
            lu.st == AEROSERV_OK ? "converged" : "NOT converged", lu.r.iterations, lu.r.orders, lu.t,
            1e9 * lu.t / lu.r.iterations / (double)n.n_edges);
     printf("loads           Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", lu.L.cl, lu.L.cd, lu.L.cm);
+    printf("LU-SGS + MG     %s: %d V cycles (multigrid = 4), %.2f orders, %.3f s (%.2f ms per cycle)\n",
+           mg.st == AEROSERV_OK ? "converged" : "NOT converged", mg.r.iterations, mg.r.orders, mg.t,
+           1e3 * mg.t / mg.r.iterations);
+    printf("loads (MG)      Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", mg.L.cl, mg.L.cd, mg.L.cm);
     printf("Newton-Krylov   %s: %d iterations (%ld GMRES iterations), %.2f orders, %.3f s\n",
            nk.st == AEROSERV_OK ? "converged" : "NOT converged", nk.r.iterations, nk.krylov, nk.r.orders, nk.t);
     printf("loads (Newton)  Cl %.5f  Cd %.5f  Cm(c/4) %.5f\n", nk.L.cl, nk.L.cd, nk.L.cm);
@@ -74,5 +82,5 @@ int main(int argc, char **argv)
            bench_peak_mib() * 1024.0 / (double)n.n_nodes);
     aeroserv_flow_destroy(f);
     aeroserv_mesh_destroy(m);
-    return lu.st == AEROSERV_OK && nk.st == AEROSERV_OK ? 0 : 2;
+    return lu.st == AEROSERV_OK && mg.st == AEROSERV_OK && nk.st == AEROSERV_OK ? 0 : 2;
 }

@@ -113,6 +113,9 @@ typedef struct aeroserv_flow_steady_opts {
     double krylov_tol;       /**< Newton-Krylov: relative linear residual asked (default 0.05) @since 0.3 */
     double newton_cfl_max;   /**< Newton-Krylov: largest CFL number; it starts at cfl_start and grows as
                                   cfl_start residual0/residual (default 1e6) @since 0.3 */
+    int mg_levels;           /**< LU-SGS: coarse levels of agglomeration multigrid, 0..8 (default 0: single
+                                  grid); fewer when the mesh runs out of nodes (docs/theory.md §7.2) @since 0.3 */
+    int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
 } aeroserv_flow_steady_opts;
 
 /** @brief Steady iteration schemes. */
@@ -231,6 +234,9 @@ typedef struct aeroserv_flow_dual_opts {
                                   and the flow state of that pass, and the iterations go on from it on
                                   the new grid; a coupled system corrects its structure there (strong
                                   coupling) @since 0.3 */
+    int mg_levels;           /**< LU-SGS: coarse levels of agglomeration multigrid, 0..8 (default 0: single
+                                  grid; docs/theory.md §7.2) @since 0.3 */
+    int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */

@@ -21,6 +21,8 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->krylov_max = 30;
     o->krylov_tol = 0.05;
     o->passes = 1;
+    o->mg_levels = 0;
+    o->mg_cycle = 1;
 }
 
 /* Put the grid of t_{n+1} from the motion callback (stage) in place: swept areas S(n->n+1)
@@ -112,11 +114,16 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     if (o.max_inner < 1 || !(o.orders > 0) || !(o.cfl > 0) || !(o.omega >= 1 && o.omega <= 4) ||
         (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5 && o.scheme != AEROSERV_STEADY_NEWTON) ||
         o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1) || o.passes < 1 ||
-        o.passes > 8)
+        o.passes > 8 || o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2)
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
-                              "krylov_max %d, krylov_tol %g, passes %d)",
-                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes);
+                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d)",
+                              o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes,
+                              o.mg_levels, o.mg_cycle);
+    if (o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5) {
+        aeroserv_status ms = aeroserv__flow_mg_build(f, o.mg_levels);
+        if (ms != AEROSERV_OK) return ms;
+    }
     aeroserv_status st = AEROSERV_OK;
     const size_t nn = f->nn;
     /* BDF2 only with an equal previous step */
@@ -156,6 +163,8 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     }
     const double inv_tau = grid_terms ? 1.0 / dt : 0.0;
     const aeroserv__flow_sys sys = {dt, ca, cb, cc, grid_terms, inv_tau};
+    int mg = o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5;
+    if (mg) aeroserv__flow_mg_geometry(f);
     const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
     aeroserv_flow_dual_report r = {0, 0, 0, bdf2 ? 2 : 1};
     /* A state that turns non-physical inside the inner iterations (a strong transient met
@@ -209,6 +218,7 @@ retry:;
                 f->krylov_total += ns.krylov;
             } else {
                 aeroserv__flow_lusgs_update(f, o.cfl * cfl_scale, o.omega, ca / dt);
+                if (mg) aeroserv__flow_mg_correct(f, &sys, o.cfl * cfl_scale, o.omega, o.mg_cycle);
             }
         } else {
             /* RK5 in pseudo time, the physical time term treated point-implicitly */
@@ -266,6 +276,7 @@ retry:;
         r.converged = 0;
         st = place_grid(f, motion, user, pass, f->time + dt, bdf2);
         if (st != AEROSERV_OK) goto restore;
+        if (mg) aeroserv__flow_mg_geometry(f);
         goto retry;
     }
     r.inner += spent;

@@ -44,6 +44,8 @@ void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
     o->cfl_max = 1000.0;
     o->cfl_growth = 1.1;
     o->omega = 1.0;
+    o->mg_levels = 0;
+    o->mg_cycle = 1;
 }
 
 void aeroserv_flow_destroy(aeroserv_flow *f)
@@ -100,6 +102,7 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     free(f->sw_now_far);
     aeroserv__flow_lusgs_free(f);
     aeroserv__flow_nk_free(f);
+    aeroserv__flow_mg_free(f);
     aeroserv__flow_partition_free(f);
     free(f);
 }
@@ -451,6 +454,15 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     } else if (o.scheme != AEROSERV_STEADY_RK5) {
         return aeroserv__fail_field(&f->err, AEROSERV_ERR_INVALID_ARG, "scheme", "steady: unknown scheme %d", o.scheme);
     }
+    if (o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2)
+        return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE, o.mg_levels < 0 || o.mg_levels > 8 ? "mg_levels" : "mg_cycle",
+                                    "steady: mg_levels = %d (0..8), mg_cycle = %d (1 V, 2 W)", o.mg_levels, o.mg_cycle);
+    const int mg = o.scheme == AEROSERV_STEADY_LUSGS && o.mg_levels > 0;
+    if (mg) {
+        aeroserv_status ms = aeroserv__flow_mg_build(f, o.mg_levels);
+        if (ms != AEROSERV_OK) return ms;
+        aeroserv__flow_mg_geometry(f);
+    }
     double cfl = o.cfl_start, nk_fac = 1.0;
     int retries = 0;
     const aeroserv__flow_sys steady_sys = {0, 0, 0, 0, 0, 0.0};
@@ -477,6 +489,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
                 applied = ns.update_scale;
             } else {
                 aeroserv__flow_lusgs_update(f, cfl, o.omega, 0.0);
+                if (mg) aeroserv__flow_mg_correct(f, &steady_sys, cfl, o.omega, o.mg_cycle);
             }
             if ((aeroserv__flow_find_bad(f, f->w) >= 0 || applied < 0.1) && retries < 8) {
                 /* back off: restore and retry with a smaller CFL number */

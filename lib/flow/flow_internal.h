@@ -97,7 +97,24 @@ struct aeroserv_flow {
     long nk_fallbacks;               /* dual steps whose Newton-Krylov solve failed and LU-SGS redid */
     int nk_fail_inject;              /* test hook (tests/unit/test_newton.c): the next n Newton-Krylov
                                         iterations meet a singular ILU pivot */
+    /* agglomeration multigrid of the LU-SGS iterations (multigrid.c), built on first use */
+    struct aeroserv__mg *mg;
 };
+
+/* Flux tensor (x and y fluxes) of a conservative state. */
+static inline void aeroserv__flux_xy(double g1, double r, double mx, double my, double e, double fx[4], double fy[4])
+{
+    double u = mx / r, v = my / r;
+    double p = g1 * (e - 0.5 * (mx * u + my * v));
+    fx[0] = mx;
+    fx[1] = mx * u + p;
+    fx[2] = my * u;
+    fx[3] = (e + p) * u;
+    fy[0] = my;
+    fy[1] = mx * v;
+    fy[2] = my * v + p;
+    fy[3] = (e + p) * v;
+}
 
 /* The JST coefficients of an edge from its nodes' switches ni, nj (docs/theory.md §7, §7.1):
  * eps2 = k2 max(ni, nj), eps4 = max(0, k4 - eps2), or with w > 0 the smoothed max and
@@ -148,6 +165,9 @@ int aeroserv__flow_threads(const aeroserv_flow *f);
 aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f);
 void aeroserv__flow_lusgs_free(aeroserv_flow *f);
 void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, double diag_extra_over_dt);
+/* Node adjacency of an edge list in CSR form, each node's neighbours sorted: start (nn + 1),
+ * node and eid (2 ne: neighbour and edge). 0, or -1 out of memory. */
+int aeroserv__adjacency(size_t nn, size_t ne, const int *edge, int *start, int *node, int *eid);
 
 /* The system an inner iteration solves: the steady residual (dt = 0) or the residual of a
  * dual-time step R* = (ca V w - cb Vn wn + cc Vm1 wm1)/dt + R - G/dt. */
@@ -184,6 +204,18 @@ aeroserv_status aeroserv__flow_nk_assemble_check(aeroserv_flow *f, const aeroser
  * at f->lame, the far field's taken from the state wlam), interleaved into out. */
 void aeroserv__flow_first_order_residual(aeroserv_flow *f, const aeroserv__flow_sys *sys, double *const w[AEROSERV__NV],
                                          double *const wlam[AEROSERV__NV], double *out);
+
+/* multigrid.c: the coarse levels (agglomerated once from the mesh: at most `levels`, fewer
+ * when the mesh runs out of nodes), their geometry summed from the fine level's current one
+ * (after every change of the fine metrics), and one coarse-grid correction of f->w after an
+ * LU-SGS iteration (V cycle: gamma 1, W cycle: 2). */
+typedef struct aeroserv__mg aeroserv__mg;
+aeroserv_status aeroserv__flow_mg_build(aeroserv_flow *f, int levels);
+void aeroserv__flow_mg_free(aeroserv_flow *f);
+void aeroserv__flow_mg_geometry(aeroserv_flow *f);
+void aeroserv__flow_mg_correct(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl, double omega, int gamma);
+int aeroserv__flow_mg_levels(const aeroserv_flow *f);
+size_t aeroserv__flow_mg_nodes(const aeroserv_flow *f, int level); /* level 0: the fine mesh */
 
 /* geometry.c */
 /* Normals (and swept areas and GCL volumes when `from` is not NULL) at the midpoint of the

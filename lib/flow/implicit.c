@@ -46,54 +46,46 @@ aeroserv_status aeroserv__flow_lusgs_alloc(aeroserv_flow *f)
         aeroserv__flow_lusgs_free(f);
         return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory (implicit smoother)");
     }
-    for (size_t k = 0; k < ne; k++) {
-        f->adj_start[f->edge[2 * k] + 1]++;
-        f->adj_start[f->edge[2 * k + 1] + 1]++;
-    }
-    for (size_t i = 0; i < nn; i++) f->adj_start[i + 1] += f->adj_start[i];
-    int *fill = aeroserv__calloc_array(nn, sizeof(int));
-    if (!fill) {
+    if (aeroserv__adjacency(nn, ne, f->edge, f->adj_start, f->adj_node, f->adj_edge) != 0) {
         aeroserv__flow_lusgs_free(f);
         return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory (implicit smoother)");
     }
-    for (size_t k = 0; k < ne; k++) {
-        int i = f->edge[2 * k], j = f->edge[2 * k + 1];
-        int pi = f->adj_start[i] + fill[i]++, pj = f->adj_start[j] + fill[j]++;
-        f->adj_node[pi] = j;
-        f->adj_edge[pi] = (int)k;
-        f->adj_node[pj] = i;
-        f->adj_edge[pj] = (int)k;
-    }
-    /* each node's list sorted by neighbour (insertion sort: a handful of entries) */
-    for (size_t i = 0; i < nn; i++) {
-        for (int q = f->adj_start[i] + 1; q < f->adj_start[i + 1]; q++) {
-            int jn = f->adj_node[q], ke = f->adj_edge[q], t = q;
-            while (t > f->adj_start[i] && f->adj_node[t - 1] > jn) {
-                f->adj_node[t] = f->adj_node[t - 1];
-                f->adj_edge[t] = f->adj_edge[t - 1];
-                t--;
-            }
-            f->adj_node[t] = jn;
-            f->adj_edge[t] = ke;
-        }
-    }
-    free(fill);
     return AEROSERV_OK;
 }
 
-/* Flux tensor of a state. */
-static inline void flux_xy(double g1, double r, double mx, double my, double e, double fx[4], double fy[4])
+int aeroserv__adjacency(size_t nn, size_t ne, const int *edge, int *start, int *node, int *eid)
 {
-    double u = mx / r, v = my / r;
-    double p = g1 * (e - 0.5 * (mx * u + my * v));
-    fx[0] = mx;
-    fx[1] = mx * u + p;
-    fx[2] = my * u;
-    fx[3] = (e + p) * u;
-    fy[0] = my;
-    fy[1] = mx * v;
-    fy[2] = my * v + p;
-    fy[3] = (e + p) * v;
+    int *fill = aeroserv__calloc_array(nn ? nn : 1, sizeof(int));
+    if (!fill) return -1;
+    memset(start, 0, (nn + 1) * sizeof *start);
+    for (size_t k = 0; k < ne; k++) {
+        start[edge[2 * k] + 1]++;
+        start[edge[2 * k + 1] + 1]++;
+    }
+    for (size_t i = 0; i < nn; i++) start[i + 1] += start[i];
+    for (size_t k = 0; k < ne; k++) {
+        int i = edge[2 * k], j = edge[2 * k + 1];
+        int pi = start[i] + fill[i]++, pj = start[j] + fill[j]++;
+        node[pi] = j;
+        eid[pi] = (int)k;
+        node[pj] = i;
+        eid[pj] = (int)k;
+    }
+    /* each node's list sorted by neighbour (insertion sort: a handful of entries) */
+    for (size_t i = 0; i < nn; i++) {
+        for (int q = start[i] + 1; q < start[i + 1]; q++) {
+            int jn = node[q], ke = eid[q], t = q;
+            while (t > start[i] && node[t - 1] > jn) {
+                node[t] = node[t - 1];
+                eid[t] = eid[t - 1];
+                t--;
+            }
+            node[t] = jn;
+            eid[t] = ke;
+        }
+    }
+    free(fill);
+    return 0;
 }
 
 /* Forward-sweep update of node i: dW*_i from the lower neighbours already swept. */
@@ -112,7 +104,7 @@ static inline void forward_node(aeroserv_flow *f, size_t i, double g1, double df
     double inv = 1.0 / (dfac * f->lam[i] + extra * f->vol[i]);
     double fx[4], fy[4];
     for (int c = 0; c < 4; c++) f->dw[c][i] = rhs[c] * inv;
-    flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx, fy);
+    aeroserv__flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx, fy);
     for (int c = 0; c < 4; c++) {
         f->dfx[c][i] = fx[c] - f->fx0[c][i];
         f->dfy[c][i] = fy[c] - f->fy0[c][i];
@@ -135,7 +127,7 @@ static inline void backward_node(aeroserv_flow *f, size_t i, double g1, double d
     double inv = 1.0 / (dfac * f->lam[i] + extra * f->vol[i]);
     double fx[4], fy[4];
     for (int c = 0; c < 4; c++) f->dw[c][i] -= acc[c] * inv;
-    flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx, fy);
+    aeroserv__flux_xy(g1, w[0][i] + f->dw[0][i], w[1][i] + f->dw[1][i], w[2][i] + f->dw[2][i], w[3][i] + f->dw[3][i], fx, fy);
     for (int c = 0; c < 4; c++) {
         f->dfx[c][i] = fx[c] - f->fx0[c][i];
         f->dfy[c][i] = fy[c] - f->fy0[c][i];
@@ -162,7 +154,7 @@ void aeroserv__flow_lusgs_update(aeroserv_flow *f, double cfl, double omega, dou
         AEROSERV__OMP(omp for schedule(static))
         for (size_t i = 0; i < nn; i++) {
             double fx[4], fy[4];
-            flux_xy(g1, w[0][i], w[1][i], w[2][i], w[3][i], fx, fy);
+            aeroserv__flux_xy(g1, w[0][i], w[1][i], w[2][i], w[3][i], fx, fy);
             for (int c = 0; c < 4; c++) {
                 f->fx0[c][i] = fx[c];
                 f->fy0[c][i] = fy[c];

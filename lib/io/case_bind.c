@@ -114,6 +114,8 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_STEADY, "cfl_max", "steady", "cfl_max"},
     {AEROSERV_CASE_BIND_STEADY, "cfl_growth", "steady", "cfl_growth"},
     {AEROSERV_CASE_BIND_STEADY, "omega", "steady", "omega"},
+    {AEROSERV_CASE_BIND_STEADY, "mg_levels", "steady", "multigrid"},
+    {AEROSERV_CASE_BIND_STEADY, "mg_cycle", "steady", "multigrid"},
     /* Newton-Krylov's settings have no keys: their defaults; the nearest key is the scheme */
     {AEROSERV_CASE_BIND_STEADY, "krylov_max", "steady", "scheme"},
     {AEROSERV_CASE_BIND_STEADY, "krylov_tol", "steady", "scheme"},
@@ -328,6 +330,7 @@ aeroserv_status aeroserv_case_get_steady_opts(const aeroserv_case *c, aeroserv_f
     o->cfl_max = R(c, "steady", "cfl_max");
     o->cfl_growth = R(c, "steady", "cfl_growth");
     o->omega = R(c, "steady", "omega");
+    o->mg_levels = (int)I(c, "steady", "multigrid");
     return AEROSERV_OK;
 }
 

@@ -458,6 +458,104 @@ static void test_dual_freestream_moving(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* Agglomeration multigrid (multigrid.c): the levels coarsen, the converged answer is the
+ * single grid's (the forcing makes the fine scheme's solution a fixed point), in fewer
+ * iterations; on a moving grid in dual time uniform flow stays uniform (every level's
+ * normals are sums of closed sets), and a pitching airfoil's dual steps reach the single
+ * grid's state. */
+static void test_multigrid(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *a = make_flow(m, 0.5, 1.25, 0), *b = make_flow(m, 0.5, 1.25, 0);
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.max_iter = 8000;
+    o.orders = 12; /* the loads of two solves 10 orders down still differ by 2e-8 */
+    aeroserv_flow_steady_report ra, rb;
+    assert_int_equal(aeroserv_flow_solve_steady(a, &o, &ra), AEROSERV_OK);
+    o.mg_levels = 3;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &o, &rb), AEROSERV_OK);
+    const int nlev = aeroserv__flow_mg_levels(b);
+    print_message("multigrid: %d coarse levels of", nlev);
+    for (int l = 0; l <= nlev; l++) print_message(" %zu", aeroserv__flow_mg_nodes(b, l));
+    print_message(" nodes; steady M 0.5 to 12 orders: %d iterations single grid, %d V cycles\n", ra.iterations,
+                  rb.iterations);
+    assert_true(nlev >= 2);
+    for (int l = 1; l <= nlev; l++) {
+        assert_true(aeroserv__flow_mg_nodes(b, l) >= 32);
+        assert_true(aeroserv__flow_mg_nodes(b, l) * 2 < aeroserv__flow_mg_nodes(b, l - 1));
+    }
+    assert_true(rb.orders >= 12.0);
+    assert_true(2 * rb.iterations < ra.iterations);
+    aeroserv_flow_loads la, lb;
+    aeroserv_flow_get_loads(a, &la);
+    aeroserv_flow_get_loads(b, &lb);
+    print_message("  Cl %.10f / %.10f, Cd %.10f / %.10f, Cm %.10f / %.10f\n", la.cl, lb.cl, la.cd, lb.cd, la.cm, lb.cm);
+    assert_true(fabs(la.cl - lb.cl) < 1e-9 && fabs(la.cd - lb.cd) < 1e-9 && fabs(la.cm - lb.cm) < 1e-9);
+    o.mg_levels = 9;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &o, &rb), AEROSERV_ERR_OUT_OF_RANGE);
+    o.mg_levels = 2;
+    o.mg_cycle = 3;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &o, &rb), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_flow_last_error(b), "mg_cycle = 3"));
+    aeroserv_flow_destroy(a);
+    aeroserv_flow_destroy(b);
+
+    /* uniform flow on a moving grid, dual time with W cycles */
+    aeroserv_flow *f = make_flow(m, 0.8, 0.0, 1);
+    double dt;
+    aeroserv_flow_get_stable_dt(f, &dt);
+    dt *= 50;
+    motion mo = {m, 2 * 3.14159265358979323846 / (40 * dt), 10 * DEG, 0.05, 10 * DEG, 0};
+    aeroserv_flow_dual_opts d;
+    aeroserv_flow_dual_opts_init(&d);
+    d.max_inner = 5;
+    d.mg_levels = 3;
+    d.mg_cycle = 2;
+    aeroserv_flow_dual_report r;
+    for (int s = 0; s < 100; s++) assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &d, &r), AEROSERV_OK);
+    double drho, du;
+    max_dev(f, m->nn, 0.8, &drho, &du);
+    print_message("multigrid dual time, 100 steps on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n",
+                  drho, du);
+    assert_true(drho < 1e-12 && du < 1e-12);
+    aeroserv_flow_destroy(f);
+
+    /* a pitching airfoil (M 0.5): 12 dual steps to 8 orders, single grid and V cycles */
+    aeroserv_flow *g[2] = {make_flow(m, 0.5, 0.0, 0), make_flow(m, 0.5, 0.0, 0)};
+    long inner[2] = {0, 0};
+    for (int k = 0; k < 2; k++) {
+        aeroserv_flow_steady_opts so;
+        aeroserv_flow_steady_opts_init(&so);
+        so.orders = 8;
+        assert_int_equal(aeroserv_flow_solve_steady(g[k], &so, NULL), AEROSERV_OK);
+        double dts;
+        aeroserv_flow_get_stable_dt(g[k], &dts);
+        motion mp = {m, 2 * 3.14159265358979323846 / (32 * 100 * dts), 2 * DEG, 0, 0, 0};
+        aeroserv_flow_dual_opts_init(&d);
+        d.max_inner = 2000;
+        d.orders = 8;
+        d.mg_levels = k ? 3 : 0;
+        for (int s = 0; s < 12; s++) {
+            assert_int_equal(aeroserv_flow_step_dual(g[k], 100 * dts, move, &mp, &d, &r), AEROSERV_OK);
+            assert_int_equal(r.converged, 1);
+            inner[k] += r.inner;
+        }
+    }
+    aeroserv_flow_loads l0, l1;
+    aeroserv_flow_get_loads(g[0], &l0);
+    aeroserv_flow_get_loads(g[1], &l1);
+    print_message("multigrid dual time, pitching M 0.5, 12 steps to 8 orders: %ld inner iterations single grid, %ld "
+                  "V cycles; Cl %.9f / %.9f\n",
+                  inner[0], inner[1], l0.cl, l1.cl);
+    assert_true(inner[1] < inner[0]);
+    assert_true(fabs(l0.cl - l1.cl) < 1e-6 && fabs(l0.cm - l1.cm) < 1e-6);
+    aeroserv_flow_destroy(g[0]);
+    aeroserv_flow_destroy(g[1]);
+    aeroserv_mesh_destroy(m);
+}
+
 /* Dual time with 80 steps per cycle follows the explicit scheme (thousands of steps) on a
  * pitching airfoil; halving the dual step brings it closer (second order). */
 static double pitch_cl(const aeroserv_mesh *m, int dual, int steps, double *dt_used)
@@ -668,6 +766,7 @@ int main(void)
         cmocka_unit_test(test_zero_motion_matches_fixed_grid),
         cmocka_unit_test(test_symmetry),
         cmocka_unit_test(test_steady_schemes),
+        cmocka_unit_test(test_multigrid),
         cmocka_unit_test(test_shock_positions),
         cmocka_unit_test(test_dual_freestream_moving),
         cmocka_unit_test(test_dual_matches_explicit),
