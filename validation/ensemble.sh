@@ -10,6 +10,12 @@
 #   validation/ensemble.sh --report                print the comparison of existing results
 #   ENS_SEEDS=10 ENS_NP=2 ENS_SETS="--set control.cutoff_fraction=1.2" ENS_TAG=demo_c12 \
 #     validation/ensemble.sh
+#   ENS_CASE=fig13_beta2 ENS_TAG=fig13_beta2 ENS_STEPS=case validation/ensemble.sh
+#                          another case of cases/ (ENS_CASE); ENS_STEPS "case": the flow
+#                          steps per T_e the case file sets (8 unless it says otherwise)
+#   validation/ensemble.sh --figs [BUILD_DIR]  the six closed-loop cases of Figs 12-17 that
+#                          way (tags fig12_beta4_fail ... fig17_eta075, steps "case"), then
+#                          the table of all six
 #
 # Results in validation/results/ensemble/<tag>_<steps>/: summary.txt, ensemble_runs.csv,
 # ensemble_envelope.csv, ensemble.png (the per-seed directories are removed unless
@@ -17,10 +23,18 @@
 set -eu
 cd "$(dirname "$0")"
 report_only=0
+if [ "${1:-}" = "--figs" ]; then
+  shift
+  for c in fig12_beta4_fail fig13_beta2 fig14_te08 fig15_naca0012 fig16_hinge085 fig17_eta075; do
+    ENS_CASE=$c ENS_TAG=$c ENS_STEPS=case sh ./ensemble.sh "$@" | tail -1
+  done
+  exit 0
+fi
 if [ "${1:-}" = "--report" ]; then report_only=1; shift; fi
 build=${1:-../build-release}
 seeds=${ENS_SEEDS:-10}
 np=${ENS_NP:-1}
+case=${ENS_CASE:-demo_suppression}
 tag=${ENS_TAG:-demo}
 sets=${ENS_SETS:-}
 steps=${ENS_STEPS:-"8 16"}
@@ -38,7 +52,9 @@ if [ $report_only -eq 0 ]; then
     d="$out/${tag}_$n"
     rm -rf "$d"
     # shellcheck disable=SC2086
-    $run "$exe" closedloop ../cases/demo_suppression.ini $sets --set control.steps_per_sample=$n \
+    step_set="--set control.steps_per_sample=$n"
+    [ "$n" = case ] && step_set=""
+    $run "$exe" closedloop "../cases/$case.ini" $sets $step_set \
       --seeds "$seeds" --output "$d" > "$d.log" 2>&1 || { tail -20 "$d.log"; exit 1; }
     mv "$d.log" "$d/run.log"
     [ "${ENS_KEEP:-0}" = 1 ] || rm -rf "$d"/seed_* "$d"/open_loop
