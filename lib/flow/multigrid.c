@@ -45,7 +45,7 @@ typedef struct mg_level {
     int *emap;               /* finer edge -> edge here, -1 inside an agglomerate */
     signed char *esign;      /* +1: the same direction, -1: reversed */
     int *wmap, *fmap;        /* finer wall / far slot -> slot here */
-    size_t fine_n, fine_ne, fine_nw, fine_nf;
+    size_t fine_n, fine_ne;  /* nodes and edges of the finer level */
     /* adjacency, sorted per node (LU-SGS) */
     int *adj_start, *adj_node, *adj_edge;
     /* state and work */
@@ -256,8 +256,6 @@ static int agglomerate(const topo *t, mg_level *L)
         bl[s]->sw = calloc(nb2 ? nb2 : 1, sizeof(double));
         ok = ok && bl[s]->nx && bl[s]->ny && bl[s]->sw;
     }
-    L->fine_nw = t->nw;
-    L->fine_nf = t->nf;
     free(slot);
     free(key);
     free(size);
