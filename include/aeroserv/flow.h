@@ -64,7 +64,24 @@ typedef struct aeroserv_flow_params {
      *  this struct (a static string, spelt as here), else NULL; the case binding maps it to
      *  a case key (aeroserv_case_key_of). Default NULL. @since 0.3 */
     const char **error_field;
+    /** Where a dual-time step takes the JST pressure switch from (enum aeroserv_jst_switch;
+     *  default AEROSERV_JST_SWITCH_CURRENT, the switch of the iterate at every evaluation).
+     *  Held and extrapolated compute it once per step and hold it over the step's inner
+     *  iterations: the residual is then smooth in the state and Newton-Krylov converges at
+     *  shocks in 3-5 iterations (docs/theory.md §7.3, with what it costs in time accuracy).
+     *  Steady and explicit steps always take the current one. @since 0.3 */
+    int jst_switch;
 } aeroserv_flow_params;
+
+/** @brief Where a dual-time step takes the JST pressure switch from (aeroserv_flow_params.jst_switch). */
+enum aeroserv_jst_switch {
+    /** The switch of the current iterate, at every evaluation. */
+    AEROSERV_JST_SWITCH_CURRENT = 0,
+    /** max(switch at t_n, switch of the extrapolation to t_{n+1}), held over the step. */
+    AEROSERV_JST_SWITCH_HELD = 1,
+    /** The switch of the linear extrapolation of t_{n-1}, t_n to t_{n+1}, held over the step. */
+    AEROSERV_JST_SWITCH_EXTRAPOLATED = 2
+};
 
 /** @brief Integrated loads (coefficients on q_inf c, moments on q_inf c^2). */
 typedef struct aeroserv_flow_loads {

@@ -148,6 +148,13 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         memset(f->sw_now_wall, 0, f->wall.n * sizeof(double));
         memset(f->sw_now_far, 0, f->far.n * sizeof(double));
     }
+    if (f->jst_switch != AEROSERV_JST_SWITCH_CURRENT) {
+        /* the switch of the extrapolation of w^n to t_{n+1} (held: or w^n's where larger),
+         * held over the step's inner iterations (docs/theory.md §7.3) */
+        aeroserv__flow_switch_held(f, f->w, f->wm1, f->dt_prev > 0 ? dt / f->dt_prev : 0.0,
+                                   f->jst_switch == AEROSERV_JST_SWITCH_HELD);
+        f->nu_hold = 1;
+    }
     /* If the previous step moved the grid but this one does not, the BDF2 grid term of the
      * previous interval is still owed: treat it as moving with zero new swept areas. */
     int grid_terms = moving;
@@ -177,6 +184,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
+        o.max_inner *= 20; /* LU-SGS needs some 50 times Newton-Krylov's iterations (theory.md §7.3) */
         f->nk_fallbacks++;
         cfl_scale = 1.0;
         aeroserv__flow_copy_state(f->w, f->w0, nn);
@@ -288,9 +296,11 @@ retry:;
     memcpy(f->sw_prev_far, f->sw_now_far, f->far.n * sizeof(double));
     f->dt_prev = dt;
     f->time += dt;
+    f->nu_hold = 0;
     if (rep) *rep = r;
     return AEROSERV_OK;
 restore:
+    f->nu_hold = 0;
     aeroserv__flow_copy_state(f->w, f->w0, nn);
     memcpy(f->x, f->x0, nn * sizeof(double));
     memcpy(f->y, f->y0, nn * sizeof(double));

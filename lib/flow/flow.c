@@ -67,6 +67,7 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     free(f->sden);
     free(f->lam);
     free(f->dtl);
+    free(f->nu_held);
     free(f->nnb);
     free(f->bf_kind);
     free(f->bf_slot);
@@ -235,7 +236,7 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
         ok &= (f->lap[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
         ok &= (f->tmp[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
     }
-    double **nodebufs[] = {&f->u, &f->v, &f->p, &f->a, &f->snum, &f->sden, &f->lam, &f->dtl, &f->xi, &f->yi,
+    double **nodebufs[] = {&f->u, &f->v, &f->p, &f->a, &f->snum, &f->sden, &f->nu_held, &f->lam, &f->dtl, &f->xi, &f->yi,
                            &f->x, &f->y, &f->x0, &f->y0, &f->xs, &f->ys, &f->vol, &f->vol0};
     for (size_t k = 0; k < sizeof nodebufs / sizeof *nodebufs; k++)
         ok &= (*nodebufs[k] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
@@ -261,6 +262,11 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
         if (!(isfinite(p->jst_smoothing) && p->jst_smoothing >= 0 && p->jst_smoothing <= 1))
             FAILF("jst_smoothing", AEROSERV_ERR_OUT_OF_RANGE, "flow: jst_smoothing = %g: out of range [0, 1]", p->jst_smoothing);
         f->jst_smooth = p->jst_smoothing;
+    }
+    if (p->struct_size >= offsetof(aeroserv_flow_params, jst_switch) + sizeof(int)) {
+        if (p->jst_switch < AEROSERV_JST_SWITCH_CURRENT || p->jst_switch > AEROSERV_JST_SWITCH_EXTRAPOLATED)
+            FAILF("jst_switch", AEROSERV_ERR_OUT_OF_RANGE, "flow: jst_switch = %d: 0 (current), 1 (held) or 2 (extrapolated)", p->jst_switch);
+        f->jst_switch = p->jst_switch;
     }
     if (p->struct_size >= offsetof(aeroserv_flow_params, threads) + sizeof(int)) {
         if (p->threads < 0) FAILF("threads", AEROSERV_ERR_OUT_OF_RANGE, "flow: threads = %d: out of range (>= 0)", p->threads);

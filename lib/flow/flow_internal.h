@@ -41,6 +41,8 @@ struct aeroserv_flow {
     /* parameters */
     double mach, alpha, gamma, k2, k4, cfl, irs_eps;
     double jst_smooth;               /* width of the smoothed JST switches (0 = exact) */
+    int jst_switch;                  /* aeroserv_jst_switch: in dual time, the switch of the current
+                                        state, or the one held over the step (residual.c) */
     int irs_sweeps, wall_as_farfield;
     double ref_x, ref_y, hinge_x, hinge_y;
     double body_ref_x, body_ref_y, body_hinge_x, body_hinge_y; /* the points given at create */
@@ -51,6 +53,8 @@ struct aeroserv_flow {
     double *res[AEROSERV__NV], *dis[AEROSERV__NV], *lap[AEROSERV__NV], *tmp[AEROSERV__NV];
     double *u, *v, *p, *a;           /* primitives of the latest state */
     double *snum, *sden, *lam, *dtl; /* pressure switch, spectral radii, local time step */
+    double *nu_held;                 /* the switch held over a dual step (jst_switch held) */
+    int nu_hold;                     /* the dissipation takes nu_held instead of the state's switch */
     int *nnb;                        /* neighbour count per node (residual smoothing) */
     double *lame;                    /* spectral radius per edge (last dissipation pass) */
     /* implicit smoother (LU-SGS): node adjacency in CSR form, flux increments */
@@ -143,6 +147,12 @@ static inline void aeroserv__jst_coeffs(double k2, double k4, double w, double e
 /* residual.c */
 void aeroserv__flow_primitives(aeroserv_flow *f, double *const w[AEROSERV__NV]);
 void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
+/* The switch a dual step holds (jst_switch held or extrapolated) into f->nu_held: the pressure
+ * switch of w + r (w - wm), the linear extrapolation to the new time level from w = w^n and
+ * wm = w^{n-1} (where that state is not physical, w's own); with with_wn, at each node the
+ * larger of that and the switch of w. */
+void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
+                                double r, int with_wn);
 /* Convective residual minus dissipation into f->res (rate form); grid terms (area form)
  * into f->tmp when inv_tau > 0 (moving grid). */
 void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);

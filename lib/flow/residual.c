@@ -23,6 +23,16 @@ void aeroserv__flow_primitives(aeroserv_flow *f, double *const w[AEROSERV__NV])
     }
 }
 
+/* One edge's share of the pressure switch sums: num_i = sum (p_j - p_i), den_i = sum (p_j + p_i). */
+static inline void switch_edge(const double *p, int i, int j, double *num, double *den)
+{
+    double dp = p[j] - p[i], sp = p[j] + p[i];
+    num[i] += dp;
+    num[j] -= dp;
+    den[i] += sp;
+    den[j] += sp;
+}
+
 /* JST: pressure switch, undivided Laplacians (energy as rho H), blended 2nd/4th
  * differences scaled by the edge spectral radius. Also the spectral-radius sums for the
  * local time step. Needs the primitives of w. */
@@ -40,6 +50,8 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
     const double e4off = aeroserv__jst_e4_offset(k4, sw);
     double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
     double *lame = f->lame;
+    const double *nu_held = f->nu_held;
+    const int hold = f->nu_hold;
     const aeroserv__sched *es = &f->esched;
     const int nt = aeroserv__flow_threads(f);
     (void)nt;
@@ -55,11 +67,7 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
         for (int ph = 0; ph < es->nphase; ph++) {
             AEROSERV__PHASE_FOR(es, ph, r, k) {
                 int i = ed[2 * k], j = ed[2 * k + 1];
-                double dp = p[j] - p[i], sp = p[j] + p[i];
-                sn[i] += dp;
-                sn[j] -= dp;
-                sd[i] += sp;
-                sd[j] += sp;
+                switch_edge(p, i, j, sn, sd);
                 double d0 = w0[j] - w0[i], d1 = w1[j] - w1[i], d2 = w2[j] - w2[i], d3 = h[j] - h[i];
                 l0[i] += d0; l0[j] -= d0;
                 l1[i] += d1; l1[j] -= d1;
@@ -68,7 +76,7 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
             }
         }
         AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) sn[i] = fabs(sn[i]) / sd[i];
+        for (size_t i = 0; i < nn; i++) sn[i] = hold ? nu_held[i] : fabs(sn[i]) / sd[i];
         for (int ph = 0; ph < es->nphase; ph++) {
             AEROSERV__PHASE_FOR(es, ph, r, k) {
                 int i = ed[2 * k], j = ed[2 * k + 1];
@@ -104,6 +112,44 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
             double un = u[i] * nx + v[i] * ny;
             if (inv_tau > 0) un -= b->sw[q] * inv_tau;
             lam[i] += fabs(un) + a[i] * sqrt(nx * nx + ny * ny);
+        }
+    }
+}
+
+void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
+                                double r, int with_wn)
+{
+    const size_t nn = f->nn;
+    const int *ed = f->edge;
+    const double g1 = f->gamma - 1.0;
+    /* scratch: the pressures of the extrapolated state and of w, their sums and differences */
+    double *pe = f->tmp[0], *pn = f->tmp[1], *ne = f->nu_held, *de = f->tmp[2], *nw = f->sden, *dn = f->tmp[3];
+    const aeroserv__sched *es = &f->esched;
+    const int nt = aeroserv__flow_threads(f);
+    (void)nt;
+    AEROSERV__OMP(omp parallel num_threads(nt))
+    {
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) {
+            double q[AEROSERV__NV];
+            for (int c = 0; c < AEROSERV__NV; c++) q[c] = w[c][i] + r * (w[c][i] - wm[c][i]);
+            double pw = g1 * (w[3][i] - 0.5 * (w[1][i] * w[1][i] + w[2][i] * w[2][i]) / w[0][i]);
+            double pq = q[0] > 0 ? g1 * (q[3] - 0.5 * (q[1] * q[1] + q[2] * q[2]) / q[0]) : -1.0;
+            pe[i] = pq > 0 ? pq : pw;
+            pn[i] = pw;
+            ne[i] = de[i] = nw[i] = dn[i] = 0;
+        }
+        for (int ph = 0; ph < es->nphase; ph++) {
+            AEROSERV__PHASE_FOR(es, ph, rr, k) {
+                int i = ed[2 * k], j = ed[2 * k + 1];
+                switch_edge(pe, i, j, ne, de);
+                switch_edge(pn, i, j, nw, dn);
+            }
+        }
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) {
+            double a = fabs(ne[i]) / de[i], b = fabs(nw[i]) / dn[i];
+            ne[i] = with_wn && b > a ? b : a;
         }
     }
 }

@@ -79,6 +79,7 @@ typedef struct bind_row {
 #define FLOW_COMMON(b)                                                                                 \
     {b, "mach", "flow", "mach"}, {b, "alpha_deg", "flow", "alpha"}, {b, "gamma", "flow", "gamma"},      \
         {b, "k2", "flow", "k2"}, {b, "k4", "flow", "k4"}, {b, "jst_smoothing", "flow", "jst_smoothing"}, \
+        {b, "jst_switch", "flow", "jst_switch"},                                                      \
         {b, "cfl", "flow", "cfl"}, { b, "irs_eps", "steady", "irs_eps" }
 
 #define DEFORM_COMMON(b)                                                                            \
@@ -299,6 +300,9 @@ aeroserv_status aeroserv_case_get_flow_params(const aeroserv_case *c, aeroserv_c
     p->k2 = R(c, "flow", "k2");
     p->k4 = R(c, "flow", "k4");
     p->jst_smoothing = R(c, "flow", "jst_smoothing");
+    p->jst_switch = is(c, "flow", "jst_switch", "held")           ? AEROSERV_JST_SWITCH_HELD
+                    : is(c, "flow", "jst_switch", "extrapolated") ? AEROSERV_JST_SWITCH_EXTRAPOLATED
+                                                                  : AEROSERV_JST_SWITCH_CURRENT;
     p->cfl = R(c, "flow", "cfl");
     p->irs_eps = R(c, "steady", "irs_eps");
     if (binding == AEROSERV_CASE_BIND_FLOW) {

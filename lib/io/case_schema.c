@@ -68,6 +68,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     REAL("flow", "k2", "0.5", I, 0, 10, I, "", "JST second-difference (shock-capturing) dissipation coefficient"),
     REAL("flow", "k4", "0.015625", I, 0, 1, I, "", "JST fourth-difference (background) dissipation coefficient"),
     REAL("flow", "jst_smoothing", "0", I, 0, 1, I, "", "width of the smoothed JST switches (0 = exact JST; 0.1 lets Newton-Krylov converge at shocks; changes the scheme there)"),
+    CHOICE("flow", "jst_switch", "current", "current|held|extrapolated", "dual time: JST switch of the iterate, or held over the step: max(t_n, t_n+1 extrapolated), or extrapolated (theory.md 7.3)"),
     REAL("flow", "cfl", "2.5", X, 0, 100, I, "", "CFL number of explicit time steps and of the RK5 steady scheme"),
     REAL("flow", "moment_x", "0.25", N, 0, 0, N, "c", "moment reference point x (moves with the body in forced runs)"),
     REAL("flow", "moment_y", "0", N, 0, 0, N, "c", "moment reference point y"),

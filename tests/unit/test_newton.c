@@ -314,6 +314,83 @@ static void transonic_smoothed(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* ---- transonic dual time: the held JST switch (jst_switch) makes Newton-Krylov converge ---- */
+static aeroserv_flow *make_flow_switch(const aeroserv_mesh *m, int sw)
+{
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.mach = 0.8;
+    fp.alpha_deg = 1.25;
+    fp.jst_switch = sw;
+    aeroserv_flow *f = NULL;
+    assert_int_equal(aeroserv_flow_create(&fp, &f), AEROSERV_OK);
+    return f;
+}
+
+static void transonic_held_switch(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    /* 0: current switch, Newton-Krylov; 1: held, Newton-Krylov; 2: held, LU-SGS;
+     * 3: extrapolated, Newton-Krylov; 4: current switch, LU-SGS (the exact scheme) */
+    enum { NF = 5 };
+    const int sw[NF] = {AEROSERV_JST_SWITCH_CURRENT, AEROSERV_JST_SWITCH_HELD, AEROSERV_JST_SWITCH_HELD,
+                        AEROSERV_JST_SWITCH_EXTRAPOLATED, AEROSERV_JST_SWITCH_CURRENT};
+    const int nk[NF] = {1, 1, 0, 1, 0};
+    aeroserv_flow *f[NF];
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 8;
+    for (int s = 0; s < NF; s++) {
+        f[s] = make_flow_switch(m, sw[s]);
+        assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
+    }
+    pitch p = {3.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
+    const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
+    int total[NF] = {0}, worst[NF] = {0}, capped[NF] = {0};
+    double cl[NF];
+    for (int n = 0; n < 12; n++) {
+        for (int s = 0; s < NF; s++) {
+            aeroserv_flow_dual_opts o;
+            aeroserv_flow_dual_opts_init(&o);
+            o.orders = 4;
+            o.max_inner = nk[s] ? 30 : 4000;
+            o.scheme = nk[s] ? AEROSERV_STEADY_NEWTON : AEROSERV_STEADY_LUSGS;
+            aeroserv_flow_dual_report r;
+            assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r), AEROSERV_OK);
+            total[s] += r.inner;
+            if (r.inner > worst[s]) worst[s] = r.inner;
+            capped[s] += !r.converged;
+        }
+    }
+    for (int s = 0; s < NF; s++) {
+        aeroserv_flow_loads L;
+        aeroserv_flow_get_loads(f[s], &L);
+        cl[s] = L.cl;
+    }
+    print_message("transonic pitching, 12 dual steps to 4 orders (iterations, worst step, steps at the cap; Cl):\n"
+                  "  current switch: Newton-Krylov %d, %d, %d (%.6f); LU-SGS %d, %d, %d (%.6f)\n"
+                  "  held switch:    Newton-Krylov %d, %d, %d (%.6f); LU-SGS %d, %d, %d (%.6f)\n"
+                  "  extrapolated:   Newton-Krylov %d, %d, %d (%.6f)\n",
+                  total[0], worst[0], capped[0], cl[0], total[4], worst[4], capped[4], cl[4], total[1], worst[1],
+                  capped[1], cl[1], total[2], worst[2], capped[2], cl[2], total[3], worst[3], capped[3], cl[3]);
+    /* held: every step converges in a handful of Newton-Krylov iterations */
+    assert_int_equal(capped[1], 0);
+    assert_true(worst[1] <= 10);
+    assert_int_equal(capped[3], 0);
+    assert_true(worst[3] <= 10);
+    assert_int_equal(capped[2], 0);
+    assert_int_equal(capped[4], 0);
+    /* the held scheme's answer is the solver's: LU-SGS on it agrees with Newton-Krylov */
+    assert_true(fabs(cl[1] - cl[2]) < 1e-4);
+    /* and it is a small change of the scheme: within 1 % of the exact scheme's Cl */
+    assert_true(fabs(cl[1] - cl[4]) < 0.01 * fabs(cl[4]));
+    assert_true(fabs(cl[3] - cl[4]) < 0.01 * fabs(cl[4]));
+    for (int s = 0; s < NF; s++) aeroserv_flow_destroy(f[s]);
+    aeroserv_mesh_destroy(m);
+}
+
 static void bad_options(void **state)
 {
     (void)state;
@@ -339,6 +416,18 @@ static void bad_options(void **state)
     assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_ERR_OUT_OF_RANGE);
     assert_non_null(strstr(aeroserv_flow_last_error(f), "newton_cfl_max"));
     aeroserv_flow_destroy(f);
+    /* an unknown jst_switch is refused at create, naming the member */
+    aeroserv_flow_params fp;
+    aeroserv_flow_params_init(&fp);
+    fp.mesh = m;
+    fp.jst_switch = 3;
+    const char *field = NULL;
+    fp.error_field = &field;
+    aeroserv_flow *g = NULL;
+    assert_int_equal(aeroserv_flow_create(&fp, &g), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_null(g);
+    assert_non_null(field);
+    assert_string_equal(field, "jst_switch");
     aeroserv_mesh_destroy(m);
 }
 
@@ -346,7 +435,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
-        cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(fallback_lusgs), cmocka_unit_test(bad_options),
+        cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(transonic_held_switch),
+        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
