@@ -409,6 +409,13 @@ static void gmres_solve_y(aeroserv__nk *k, const double *H, int m, int j)
     }
 }
 
+/* The pressure of w + s dW (dW interleaved, 4 per node); -1 where the density is not positive. */
+static inline double pressure_at(double g1, double r, double mx, double my, double e, const double *z, double s)
+{
+    double r1 = r + s * z[0], mx1 = mx + s * z[1], my1 = my + s * z[2], e1 = e + s * z[3];
+    return r1 > 0 ? g1 * (e1 - 0.5 * (mx1 * mx1 + my1 * my1) / r1) : -1.0;
+}
+
 aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl,
                                           const aeroserv__nk_opts *o, aeroserv__nk_stats *st)
 {
@@ -473,16 +480,22 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
     const double g1 = f->gamma - 1.0;
     double scale = 1.0;
     for (size_t i = 0; i < nn; i++) {
-        double r = f->w[0][i], dr = k->z[NB * i];
+        const double *z = k->z + NB * i;
+        double r = f->w[0][i], dr = z[0];
         if (dr < -0.2 * r && -0.2 * r / dr < scale) scale = -0.2 * r / dr;
         double mx = f->w[1][i], my = f->w[2][i], e = f->w[3][i];
         double p = g1 * (e - 0.5 * (mx * mx + my * my) / r);
-        double r1 = r + dr, mx1 = mx + k->z[NB * i + 1], my1 = my + k->z[NB * i + 2], e1 = e + k->z[NB * i + 3];
-        double p1 = r1 > 0 ? g1 * (e1 - 0.5 * (mx1 * mx1 + my1 * my1) / r1) : -1.0;
-        if (p1 < 0.8 * p) {
-            double dp = p1 - p; /* linear estimate of the allowed fraction */
-            double sc = -0.2 * p / dp;
-            if (sc < scale) scale = sc;
+        if (pressure_at(g1, r, mx, my, e, z, 1.0) < 0.8 * p) {
+            /* the largest fraction s that keeps p(w + s dW) >= 0.8 p, by bisection on the exact
+             * pressure (a linear estimate is far too small where the update changes the
+             * momentum much: the kinetic energy is quadratic in s) */
+            double lo = 0.0, hi = 1.0;
+            for (int b = 0; b < 30; b++) {
+                double sf = 0.5 * (lo + hi);
+                if (pressure_at(g1, r, mx, my, e, z, sf) >= 0.8 * p) lo = sf;
+                else hi = sf;
+            }
+            if (lo < scale) scale = lo;
         }
     }
     if (!(scale > 0)) scale = 0;
