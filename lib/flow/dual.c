@@ -190,7 +190,8 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         aeroserv__flow_copy_state(f->w, f->w0, nn);
     }
 retry:;
-    double res0 = 0, res_prev = 0, nk_cfl = o.cfl;
+    double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl;
+    int nk_bad = 0;
     for (int it = 1; it <= o.max_inner; it++) {
         if (o.scheme != AEROSERV_STEADY_RK5) {
             aeroserv__flow_eval(f, f->w, &sys);
@@ -207,12 +208,18 @@ retry:;
                 aeroserv__nk_stats ns;
                 /* switched evolution relaxation from the previous iteration: the CFL number
                  * follows the residual's fall (at most doubling) and falls back, never below
-                 * the start, when the residual grows (docs/theory.md §7.1) */
-                if (it == 1) nk_cfl = o.cfl * cfl_scale;
-                else {
+                 * the floor, when the residual grows; after an iteration whose GMRES stalled
+                 * (linear residual above half its start) or whose update was cut below 10 %,
+                 * the CFL number and the floor are divided by 4 (docs/theory.md §7.1) */
+                if (it == 1) nk_cfl = nk_floor = o.cfl * cfl_scale;
+                else if (nk_bad) {
+                    nk_cfl /= 4;
+                    if (nk_cfl < 1e-3 * o.cfl * cfl_scale) nk_cfl = 1e-3 * o.cfl * cfl_scale;
+                    if (nk_cfl < nk_floor) nk_floor = nk_cfl;
+                } else {
                     double ratio = res > 0 ? res_prev / res : 2.0;
                     nk_cfl *= ratio < 2.0 ? ratio : 2.0;
-                    if (nk_cfl < o.cfl * cfl_scale) nk_cfl = o.cfl * cfl_scale;
+                    if (nk_cfl < nk_floor) nk_cfl = nk_floor;
                     if (nk_cfl > 1e4 * o.cfl) nk_cfl = 1e4 * o.cfl;
                 }
                 res_prev = res;
@@ -224,6 +231,7 @@ retry:;
                 }
                 if (st != AEROSERV_OK) goto restore;
                 f->krylov_total += ns.krylov;
+                nk_bad = ns.lin_drop > 0.5 || ns.update_scale < 0.1;
             } else {
                 aeroserv__flow_lusgs_update(f, o.cfl * cfl_scale, o.omega, ca / dt);
                 if (mg) aeroserv__flow_mg_correct(f, &sys, o.cfl * cfl_scale, o.omega, o.mg_cycle);
