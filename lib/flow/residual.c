@@ -67,7 +67,7 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
         for (int ph = 0; ph < es->nphase; ph++) {
             AEROSERV__PHASE_FOR(es, ph, r, k) {
                 int i = ed[2 * k], j = ed[2 * k + 1];
-                switch_edge(p, i, j, sn, sd);
+                if (!hold) switch_edge(p, i, j, sn, sd); /* a held switch needs no sums */
                 double d0 = w0[j] - w0[i], d1 = w1[j] - w1[i], d2 = w2[j] - w2[i], d3 = h[j] - h[i];
                 l0[i] += d0; l0[j] -= d0;
                 l1[i] += d1; l1[j] -= d1;
