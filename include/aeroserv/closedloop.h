@@ -51,9 +51,9 @@ typedef struct aeroserv_closedloop_params {
     int scheme;                                /**< AEROSERV_COUPLED_DUAL (default) or AEROSERV_COUPLED_EXPLICIT */
     long steps_per_sample;                     /**< flow steps per T_e; 0 (default): 8 in dual time, with the
                                                     explicit scheme the fewest within the flow's stable step */
-    int dual_max_inner;                        /**< dual: inner iterations at most (default 50) */
-    double dual_orders;                        /**< dual: inner residual drop, orders (default 2) */
-    int dual_scheme;                           /**< dual: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_NEWTON */
+    int dual_max_inner;                        /**< dual: inner iterations at most (default 30 since 0.3; 50 before) */
+    double dual_orders;                        /**< dual: inner residual drop, orders (default 4 since 0.3; 2 before) */
+    int dual_scheme;                           /**< dual: AEROSERV_STEADY_NEWTON (default since 0.3) or AEROSERV_STEADY_LUSGS */
     double dual_cfl;                           /**< dual: pseudo-time CFL number (default 1000) */
     int dual_passes;                           /**< dual: coupling passes per step (default 1: staggered;
                                                     aeroserv_coupled_params.dual_passes) */

@@ -51,14 +51,14 @@ typedef struct aeroserv_coupled_params {
     double hinge_x;              /**< flap hinge in the undeformed grid (default 0.75). Must be the
                                       deformer's hinge; create sets the flow's hinge to it (C_h) */
     double hinge_y;              /**< (default 0) */
-    int dual_max_inner;          /**< dual: inner iterations at most (default 50 since 0.3, as the program's; 100 before) */
-    double dual_orders;          /**< dual: inner residual drop, orders (default 2) */
+    int dual_max_inner;          /**< dual: inner iterations at most (default 30 since 0.3, as the program's; 100 before) */
+    double dual_orders;          /**< dual: inner residual drop, orders (default 4 since 0.3; 2 before) */
     aeroserv_log_fn log;         /**< optional log callback */
     void *log_user;              /**< its user pointer */
     char *error_text;            /**< optional buffer for a failed create's message */
     size_t error_text_size;      /**< its size */
-    int dual_scheme;             /**< dual: inner scheme, AEROSERV_STEADY_LUSGS (default) or
-                                      AEROSERV_STEADY_NEWTON (flow.h) @since 0.3 */
+    int dual_scheme;             /**< dual: inner scheme, AEROSERV_STEADY_NEWTON (default) or
+                                      AEROSERV_STEADY_LUSGS (flow.h) @since 0.3 */
     double dual_cfl;             /**< dual: pseudo-time CFL number (default 1000) @since 0.3 */
     /** Optional: on a refusal of one parameter, receives the name of the refused member of
      *  this struct (a static string, spelt as here), else NULL; the case binding maps it to

@@ -65,7 +65,8 @@ typedef struct aeroserv_flow_params {
      *  a case key (aeroserv_case_key_of). Default NULL. @since 0.3 */
     const char **error_field;
     /** Where a dual-time step takes the JST pressure switch from (enum aeroserv_jst_switch;
-     *  default AEROSERV_JST_SWITCH_CURRENT, the switch of the iterate at every evaluation).
+     *  default AEROSERV_JST_SWITCH_HELD; AEROSERV_JST_SWITCH_CURRENT takes the switch of the
+     *  iterate at every evaluation, the scheme of 0.1-0.2).
      *  Held and extrapolated compute it once per step and hold it over the step's inner
      *  iterations: the residual is then smooth in the state and Newton-Krylov converges at
      *  shocks in 3-5 iterations (docs/theory.md §7.3, with what it costs in time accuracy).

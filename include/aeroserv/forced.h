@@ -55,9 +55,9 @@ typedef struct aeroserv_forced_params {
     int scheme;                    /**< AEROSERV_COUPLED_DUAL (default) or AEROSERV_COUPLED_EXPLICIT */
     long steps_per_cycle;          /**< 0 (default): 64 in dual time, the stable step with the explicit scheme */
     long cycles;                   /**< cycles to run, >= 1 (default 3) */
-    int dual_max_inner;            /**< dual: inner iterations at most (default 50) */
-    double dual_orders;            /**< dual: inner residual drop, orders (default 2) */
-    int dual_scheme;               /**< dual: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_NEWTON */
+    int dual_max_inner;            /**< dual: inner iterations at most (default 30 since 0.3; 50 before) */
+    double dual_orders;            /**< dual: inner residual drop, orders (default 4 since 0.3; 2 before) */
+    int dual_scheme;               /**< dual: AEROSERV_STEADY_NEWTON (default since 0.3) or AEROSERV_STEADY_LUSGS */
     double dual_cfl;               /**< dual: pseudo-time CFL number (default 1000) */
     aeroserv_log_fn log;           /**< optional log callback */
     void *log_user;                /**< its user pointer */

@@ -41,9 +41,9 @@ typedef struct aeroserv_openloop_params {
     long steps_per_period;           /**< steps per pitch period 2 pi/omega_alpha; 0 (default): 64 in dual time,
                                           the flow's stable step with the explicit scheme */
     double periods;                  /**< run length in pitch periods (default 15) */
-    int dual_max_inner;              /**< dual: inner iterations at most (default 50) */
-    double dual_orders;              /**< dual: inner residual drop, orders (default 2) */
-    int dual_scheme;                 /**< dual: AEROSERV_STEADY_LUSGS (default) or AEROSERV_STEADY_NEWTON */
+    int dual_max_inner;              /**< dual: inner iterations at most (default 30 since 0.3; 50 before) */
+    double dual_orders;              /**< dual: inner residual drop, orders (default 4 since 0.3; 2 before) */
+    int dual_scheme;                 /**< dual: AEROSERV_STEADY_NEWTON (default since 0.3) or AEROSERV_STEADY_LUSGS */
     double dual_cfl;                 /**< dual: pseudo-time CFL number (default 1000) */
     double q0[3];                    /**< initial h/b, alpha, beta (rad); beta only with 3 DOF (default 0) */
     double qdot0[3];                 /**< initial velocities per flow time: d(h/b)/dt, dalpha/dt, dbeta/dt (default 0;

@@ -40,9 +40,9 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     memset(p, 0, sizeof *p);
     p->struct_size = sizeof *p;
     p->scheme = AEROSERV_COUPLED_DUAL;
-    p->dual_max_inner = 50;
-    p->dual_orders = 2.0;
-    p->dual_scheme = AEROSERV_STEADY_LUSGS;
+    p->dual_max_inner = 30;
+    p->dual_orders = 4.0;
+    p->dual_scheme = AEROSERV_STEADY_NEWTON;
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
 }

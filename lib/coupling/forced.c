@@ -34,9 +34,9 @@ void aeroserv_forced_params_init(aeroserv_forced_params *p)
     p->struct_size = sizeof *p;
     p->scheme = AEROSERV_COUPLED_DUAL;
     p->cycles = 3;
-    p->dual_max_inner = 50;
-    p->dual_orders = 2.0;
-    p->dual_scheme = AEROSERV_STEADY_LUSGS;
+    p->dual_max_inner = 30;
+    p->dual_orders = 4.0;
+    p->dual_scheme = AEROSERV_STEADY_NEWTON;
     p->dual_cfl = 1000.0;
 }
 

@@ -24,6 +24,7 @@ void aeroserv_flow_params_init(aeroserv_flow_params *p)
     p->moment_y = 0.0;
     p->hinge_x = 0.75;
     p->hinge_y = 0.0;
+    p->jst_switch = AEROSERV_JST_SWITCH_HELD; /* the default since 0.3 (docs/theory.md 7.3) */
 }
 
 void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)

@@ -9,7 +9,7 @@ rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 small="--set mesh.n_surface=48 --set mesh.n_layers=12 --set mesh.first_height=0.02 --set steady.orders=5"
 # 80 samples of 4 dual-time steps: 24 learning, engagement, disturbance at 72
-short="--set control.samples=80 --set control.steps_per_sample=4 --set control.dual_max_inner=20 --set control.dual_orders=2"
+short="--set control.samples=80 --set control.steps_per_sample=4"
 case="$src/cases/fig13_beta2.ini"
 
 rc=0

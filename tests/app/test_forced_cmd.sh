@@ -69,7 +69,7 @@ ls "$work/c" | grep -q phase && fail "snapshots written with snapshots ="
 "$exe" forced "$src/cases/naca64a006_flap_fig6.ini" $small --set motion.cycles=1 --set motion.steps_per_cycle=32 \
    --set motion.snapshots= --set output.vtu=no --no-png --output "$work/d" > "$work/d.txt" 2> "$work/d.err"
 [ "$(wc -l < "$work/d/forced_history.csv")" -eq 33 ] || fail "dual history rows"
-grep -q "scheme         dual time (BDF2, LU-SGS)" "$work/d.txt" || fail "dual scheme line"
+grep -q "scheme         dual time (BDF2, Newton-Krylov)" "$work/d.txt" || fail "dual scheme line"
 # the steps that ended at the inner-iteration cap: counted in the summary, warned when any
 n=$(sed -n 's/.*; \([0-9]*\) of [0-9]* steps stopped at the cap unconverged$/\1/p' "$work/d.txt")
 [ -n "$n" ] || fail "no count of unconverged steps in the summary"

@@ -220,12 +220,15 @@ def test_open_loop_from_a_case():
 
 
 def test_open_loop_breakdown_counts_unstable_when_it_grew():
-    """Far above the flutter speed the response grows until the flow breaks down: run() raises,
-    result() still judges the record (what aeroserv flutter and a search need)."""
+    """Far above the flutter speed, with the inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders,
+    the JST switch of the iterate; the default Newton-Krylov survives this case, test_openloop.c),
+    the response grows until the flow breaks down: run() raises, result() still judges the record
+    (what aeroserv flutter and a search need)."""
     case = aeroserv.Case(os.path.join(SRC, "cases", "fig12_beta4_fail.ini"),
                          dict(COARSE, **{"structure.u_reduced": 6.0, "openloop.hdot0": -0.1, "openloop.periods": 20,
                                          "openloop.steps_per_period": 16, "openloop.dual_max_inner": 20,
-                                         "steady.orders": 5}))
+                                         "openloop.dual_orders": 2, "openloop.dual_scheme": "lusgs",
+                                         "flow.jst_switch": "current", "steady.orders": 5}))
     run = aeroserv.OpenLoop.from_case(case)
     with pytest.raises(aeroserv.AeroservError):
         run.run()

@@ -23,7 +23,8 @@ typedef struct rig_spec {
     double steps_per_period;    /* of the pitch period 2 pi / omega_alpha */
     int dual_max_inner;         /* 0: default */
     double dual_orders;         /* 0: default */
-    int dual_scheme;            /* 0: default (LU-SGS); AEROSERV_STEADY_NEWTON */
+    int dual_scheme;            /* 0: default (Newton-Krylov since 0.3); AEROSERV_STEADY_NEWTON */
+    int inner_0_2;              /* nonzero: the inner scheme of 0.1-0.2 (LU-SGS, the JST switch of the iterate) */
     double hinge_x;             /* > 0: the flap hinge of flow, deformer and coupled system; 0: none */
     double sor_omega;           /* > 0: the deformer's SOR factor; 0: its default */
     int dual_passes;            /* > 0: coupling passes per dual step; 0: the default (1) */
@@ -101,6 +102,7 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     fp.mach = p->mach;
     fp.moment_x = 0.4;
     if (p->hinge_x > 0) fp.hinge_x = p->hinge_x;
+    if (p->inner_0_2) fp.jst_switch = AEROSERV_JST_SWITCH_CURRENT;
     assert_int_equal(aeroserv_flow_create(&fp, &r->f), AEROSERV_OK);
     if (p->steady_orders > 0) {
         aeroserv_flow_steady_opts so;
@@ -143,6 +145,7 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     if (p->dual_max_inner > 0) cp.dual_max_inner = p->dual_max_inner;
     if (p->dual_orders > 0) cp.dual_orders = p->dual_orders;
     if (p->dual_scheme) cp.dual_scheme = p->dual_scheme;
+    if (p->inner_0_2) cp.dual_scheme = AEROSERV_STEADY_LUSGS;
     if (p->dual_passes > 0) cp.dual_passes = p->dual_passes;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }

@@ -22,10 +22,11 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha, int wall_as_far)
+static aeroserv_flow *make_flow_switch(const aeroserv_mesh *m, double mach, double alpha, int wall_as_far, int jst_switch)
 {
     aeroserv_flow_params fp;
     aeroserv_flow_params_init(&fp);
+    if (jst_switch >= 0) fp.jst_switch = jst_switch;
     fp.mesh = m;
     fp.mach = mach;
     fp.alpha_deg = alpha;
@@ -38,6 +39,11 @@ static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alph
     if (st != AEROSERV_OK) print_error("%s\n", err);
     assert_int_equal(st, AEROSERV_OK);
     return f;
+}
+
+static aeroserv_flow *make_flow(const aeroserv_mesh *m, double mach, double alpha, int wall_as_far)
+{
+    return make_flow_switch(m, mach, alpha, wall_as_far, -1);
 }
 
 /* A smooth pitch/plunge/flap-like motion of the whole grid: rigid pitch about c/4 and
@@ -558,9 +564,9 @@ static void test_multigrid(void **state)
 
 /* Dual time with 80 steps per cycle follows the explicit scheme (thousands of steps) on a
  * pitching airfoil; halving the dual step brings it closer (second order). */
-static double pitch_cl(const aeroserv_mesh *m, int dual, int steps, double *dt_used)
+static double pitch_cl(const aeroserv_mesh *m, int dual, int steps, int jst_switch, double *dt_used)
 {
-    aeroserv_flow *f = make_flow(m, 0.5, 0.0, 0);
+    aeroserv_flow *f = make_flow_switch(m, 0.5, 0.0, 0, jst_switch);
     aeroserv_flow_steady_opts so;
     aeroserv_flow_steady_opts_init(&so);
     so.orders = 8;
@@ -596,17 +602,32 @@ static void test_dual_matches_explicit(void **state)
     const double period = 2 * 3.14159265358979323846 / 0.2;
     int nx = 4 * (int)ceil(period / dtx / 4);
     double d1, d2, d3, d4;
-    double cx = pitch_cl(m, 0, nx, &d1);
-    double c20 = pitch_cl(m, 1, 20, &d2), c40 = pitch_cl(m, 1, 40, &d3), c80 = pitch_cl(m, 1, 80, &d4);
+    double cx = pitch_cl(m, 0, nx, -1, &d1);
+    /* the JST switch of the iterate at every evaluation (the scheme of 0.1-0.2) */
+    double c20 = pitch_cl(m, 1, 20, AEROSERV_JST_SWITCH_CURRENT, &d2), c40 = pitch_cl(m, 1, 40, AEROSERV_JST_SWITCH_CURRENT, &d3),
+           c80 = pitch_cl(m, 1, 80, AEROSERV_JST_SWITCH_CURRENT, &d4);
     print_message("Cl at a quarter pitch cycle: explicit (%d steps/cycle) %.7f; dual 20, 40, 80 steps/cycle: "
                   "%.7f %.7f %.7f\n", nx, cx, c20, c40, c80);
     /* time-step convergence of the dual scheme against the explicit reference: second order
      * would give a ratio of 4 per halving; 20 steps per cycle (5 to the quarter) are not yet
      * asymptotic, so ask for better than order 1.3 there and agreement to 1e-4 at 80 */
     double e20 = fabs(c20 - cx), e40 = fabs(c40 - cx), e80 = fabs(c80 - cx);
-    print_message("dual-time error vs explicit: %.3g, %.3g, %.3g (ratio 20/40: %.2f)\n", e20, e40, e80, e20 / e40);
+    print_message("dual-time error vs explicit, current switch: %.3g, %.3g, %.3g (ratio 20/40: %.2f)\n", e20, e40, e80,
+                  e20 / e40);
     assert_true(e20 / e40 > 2.5);
     assert_true(e80 < 1e-4 * fabs(cx));
+    /* the default, the switch held over the step (max of t_n and the extrapolation to t_n+1):
+     * first order where the switch falls, so a larger error (docs/theory.md 7.3); asked to
+     * converge at better than order 1.5 from 40 to 80 steps and to agree to 1e-3 at 80, ten
+     * times inside the 1 % of the open-loop time-step study (docs/validation.md) */
+    c20 = pitch_cl(m, 1, 20, AEROSERV_JST_SWITCH_HELD, &d2);
+    c40 = pitch_cl(m, 1, 40, AEROSERV_JST_SWITCH_HELD, &d3);
+    c80 = pitch_cl(m, 1, 80, AEROSERV_JST_SWITCH_HELD, &d4);
+    e20 = fabs(c20 - cx), e40 = fabs(c40 - cx), e80 = fabs(c80 - cx);
+    print_message("dual-time error vs explicit, held switch: %.3g, %.3g, %.3g (ratio 40/80: %.2f)\n", e20, e40, e80,
+                  e40 / e80);
+    assert_true(e40 / e80 > 2.83);
+    assert_true(e80 < 1e-3 * fabs(cx));
     aeroserv_mesh_destroy(m);
 }
 

@@ -18,7 +18,7 @@
 
 /* The Fig. 12 section at reduced velocity u on a 48 x 12 mesh, steady start, the rig's own
  * coupling removed. */
-static void make_at(rig *r, double u)
+static void make_at_inner(rig *r, double u, int inner_0_2)
 {
     rig_spec p;
     rig_spec_fig12(&p, 4);
@@ -26,10 +26,13 @@ static void make_at(rig *r, double u)
     p.steady_max_iter = 3000;
     p.sp.a = -0.2; /* elastic axis 0.4 c: the rig's deformer pivot */
     p.sp.u_reduced = u;
+    p.inner_0_2 = inner_0_2;
     rig_make_spec(r, &p);
     aeroserv_coupled_destroy(r->c);
     r->c = NULL;
 }
+
+static void make_at(rig *r, double u) { make_at_inner(r, u, 0); }
 
 static void make(rig *r) { make_at(r, 3.0); }
 
@@ -203,11 +206,21 @@ static void test_refusals(void **state)
 }
 
 /* A run that breaks down. Far above the flutter speed (U 6 against about 2.6 on this mesh),
- * from ten times the paper's impulse, the response grows until the flow breaks down (after
- * 1.6 periods; the short record's classification is neutral, so the fivefold growth of its
- * peak decides): the library's result counts it unstable, what a flutter search needs from
- * its unstable end. A pitch rate that breaks the run in its first steps says nothing:
- * unstable -1. */
+ * from ten times the paper's impulse, the default inner iterations (Newton-Krylov with the
+ * held JST switch, 4 orders, at most 30) do not break down in 20 periods, though more than
+ * half of the steps of this violent motion end at the cap (counted, printed), and the verdict
+ * is unstable. The inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders, the switch of the
+ * iterate) breaks down after 1.6 periods: the short record's classification is neutral, so
+ * the fivefold growth of its peak decides, and the library's result counts it unstable, what
+ * a flutter search needs from its unstable end. A pitch rate that breaks the run in its first
+ * steps says nothing: unstable -1. */
+static void breakdown_params(const rig *r, aeroserv_openloop_params *p, char *err, size_t n)
+{
+    params(r, p, err, n);
+    p->dual_scheme = AEROSERV_STEADY_LUSGS;
+    p->dual_orders = 2;
+}
+
 static void test_breakdown(void **state)
 {
     (void)state;
@@ -216,16 +229,35 @@ static void test_breakdown(void **state)
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     aeroserv_openloop_params p;
     params(&r, &p, err, sizeof err);
+    aeroserv_openloop_params dflt;
+    aeroserv_openloop_params_init(&dflt);
+    p.dual_max_inner = dflt.dual_max_inner;
     p.periods = 20;
     p.qdot0[0] *= 10;
     aeroserv_openloop *ol = NULL;
     assert_int_equal(aeroserv_openloop_create(&p, &ol), AEROSERV_OK);
-    const aeroserv_status st = aeroserv_openloop_run(ol, NULL, NULL);
+    aeroserv_status st = aeroserv_openloop_run(ol, NULL, NULL);
     aeroserv_openloop_result res;
     res.struct_size = sizeof res;
     assert_int_equal(aeroserv_openloop_get_result(ol, &res), AEROSERV_OK);
-    print_message("U 6: %s after %ld of %ld steps (%s); verdict %d, zeta %.4f, omega/omega_alpha %.4f; breakdown %d, "
-                  "growing %d, unstable %d\n",
+    print_message("U 6, defaults: %s after %ld of %ld steps; verdict %d, zeta %.4f, unstable %d, %ld of %ld steps at the cap\n",
+                  aeroserv_strerror(st), res.steps, aeroserv_openloop_get_total_steps(ol), (int)res.verdict,
+                  res.verdict_zeta, res.unstable, res.unconverged, res.steps);
+    assert_int_equal(st, AEROSERV_OK);
+    assert_int_equal(res.breakdown, 0);
+    assert_int_equal(res.unstable, 1);
+    aeroserv_openloop_destroy(ol);
+    rig_free(&r);
+
+    make_at_inner(&r, 6.0, 1);
+    breakdown_params(&r, &p, err, sizeof err);
+    p.periods = 20;
+    p.qdot0[0] *= 10;
+    assert_int_equal(aeroserv_openloop_create(&p, &ol), AEROSERV_OK);
+    st = aeroserv_openloop_run(ol, NULL, NULL);
+    assert_int_equal(aeroserv_openloop_get_result(ol, &res), AEROSERV_OK);
+    print_message("U 6, inner scheme of 0.1-0.2: %s after %ld of %ld steps (%s); verdict %d, zeta %.4f, omega/omega_alpha %.4f; "
+                  "breakdown %d, growing %d, unstable %d\n",
                   aeroserv_strerror(st), res.steps, aeroserv_openloop_get_total_steps(ol), aeroserv_openloop_last_error(ol),
                   (int)res.verdict, res.verdict_zeta, res.verdict_omega, res.breakdown, res.breakdown_growing,
                   res.unstable);
@@ -236,7 +268,7 @@ static void test_breakdown(void **state)
     assert_int_equal(res.unstable, 1);
     aeroserv_openloop_destroy(ol);
     /* folded in the first step: no record to judge */
-    params(&r, &p, err, sizeof err);
+    breakdown_params(&r, &p, err, sizeof err);
     aeroserv_flow_reset(r.f);
     aeroserv_deformer_reset(r.d);
     p.qdot0[1] = 20 * aeroserv_structure_get_omega_alpha(r.s);
@@ -249,7 +281,7 @@ static void test_breakdown(void **state)
     assert_int_equal(res.unstable, -1);
     aeroserv_openloop_destroy(ol);
     /* a run that completes: no breakdown */
-    params(&r, &p, err, sizeof err);
+    breakdown_params(&r, &p, err, sizeof err);
     aeroserv_flow_reset(r.f);
     aeroserv_deformer_reset(r.d);
     p.periods = 0.5;
