@@ -3,7 +3,10 @@
  * omega_beta/omega_alpha 1.5) at M = 0.85, U = 3, plunge-velocity impulse -0.01 c omega_a,
  * on the paper-size mesh: dual time for `periods` structural periods, explicit for
  * `explicit_periods` (its cost per period is then extrapolated).
- *   openloop [NACA64A006:ns:nl] [periods=15] [explicit_periods=0.5] [steps_per_period=64] */
+ *   openloop [NACA64A006:ns:nl] [periods=15] [explicit_periods=0.5] [steps_per_period=64] [inner]
+ * inner: "default" (the library's dual-time defaults: Newton-Krylov, the held JST switch,
+ * 4 orders, at most 30) or "0.2" (LU-SGS, the switch of the iterate, 2 orders, at most 100:
+ * the figures of bench/README.md before 0.3). */
 #include <aeroserv/coupled.h>
 #include <aeroserv/deform.h>
 #include <math.h>
@@ -13,10 +16,10 @@
 
 typedef struct run {
     double wall, periods, h, alpha, beta;
-    long steps, inner;
+    long steps, inner, capped;
 } run;
 
-static run simulate(const char *spec, int scheme, double periods, int spp)
+static run simulate(const char *spec, int scheme, double periods, int spp, int old_inner)
 {
     aeroserv_mesh *m = bench_mesh(spec);
     aeroserv_flow_params fp;
@@ -24,6 +27,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp)
     fp.mesh = m;
     fp.mach = 0.85;
     fp.moment_x = 0.4;
+    if (old_inner) fp.jst_switch = AEROSERV_JST_SWITCH_CURRENT;
     aeroserv_flow *f = NULL;
     if (aeroserv_flow_create(&fp, &f) != AEROSERV_OK) exit(1);
     aeroserv_flow_steady_opts so;
@@ -60,7 +64,11 @@ static run simulate(const char *spec, int scheme, double periods, int spp)
     cp.scheme = scheme;
     cp.dt = dt;
     cp.pivot_x = 0.4;
-    cp.dual_max_inner = 100; /* the figures of bench/README.md (the coupled default was 100 until 0.3) */
+    if (old_inner) { /* the coupled defaults until 0.3 */
+        cp.dual_max_inner = 100;
+        cp.dual_orders = 2;
+        cp.dual_scheme = AEROSERV_STEADY_LUSGS;
+    }
     aeroserv_coupled *c = NULL;
     if (aeroserv_coupled_create(&cp, &c) != AEROSERV_OK) exit(1);
     double dq[3] = {-0.01 * wa / 0.5, 0, 0};
@@ -80,6 +88,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp)
     }
     r.wall = bench_now() - t0;
     r.steps = n;
+    r.capped = aeroserv_coupled_get_unconverged(c);
     r.periods = (double)n * dt / period;
     double q[3];
     aeroserv_coupled_get_state(c, q, NULL);
@@ -99,14 +108,16 @@ int main(int argc, char **argv)
     const char *spec = argc > 1 ? argv[1] : "NACA64A006:128:32";
     double periods = argc > 2 ? atof(argv[2]) : 15, pexp = argc > 3 ? atof(argv[3]) : 0.5;
     int spp = argc > 4 ? atoi(argv[4]) : 64;
-    run dual = simulate(spec, AEROSERV_COUPLED_DUAL, periods, spp);
+    const int old_inner = argc > 5 && strcmp(argv[5], "0.2") == 0;
+    run dual = simulate(spec, AEROSERV_COUPLED_DUAL, periods, spp, old_inner);
     printf("mesh           %s\n", spec);
-    printf("dual time      %.2f periods, %ld steps (%d per period), %.1f inner iterations per step: %.2f s, "
-           "%.2f s per period\n",
-           dual.periods, dual.steps, spp, (double)dual.inner / (double)dual.steps, dual.wall, dual.wall / dual.periods);
+    printf("dual time      %.2f periods, %ld steps (%d per period), inner iterations %s: %.1f per step, %ld steps at "
+           "the cap: %.2f s, %.2f s per period\n",
+           dual.periods, dual.steps, spp, old_inner ? "of 0.2 (LU-SGS, 2 orders, at most 100)" : "at the defaults",
+           (double)dual.inner / (double)dual.steps, dual.capped, dual.wall, dual.wall / dual.periods);
     printf("               final h/b %+.5f, alpha %+.4f deg, beta %+.4f deg\n", dual.h, dual.alpha, dual.beta);
     if (pexp > 0) {
-        run ex = simulate(spec, AEROSERV_COUPLED_EXPLICIT, pexp, 0);
+        run ex = simulate(spec, AEROSERV_COUPLED_EXPLICIT, pexp, 0, 0);
         printf("explicit RK5   %.2f periods, %ld steps: %.2f s, %.2f s per period (%.0f s for %g periods)\n", ex.periods,
                ex.steps, ex.wall, ex.wall / ex.periods, ex.wall / ex.periods * periods, periods);
         printf("speed-up       %.1fx per period\n", (ex.wall / ex.periods) / (dual.wall / dual.periods));
