@@ -22,6 +22,15 @@
 #  define AEROSERV__OMP(x)
 #endif
 
+/* The dual-time inner iterations of the runs, one place for the closedloop, openloop, forced
+ * and coupled params and their case-file sections (lib/io/case_schema.c, which spells the
+ * numbers with AEROSERV__STR of aeroserv/version.h and the scheme as "newton"): Newton-Krylov to 4 orders, at most
+ * 30 iterations (docs/theory.md §7; before 0.3 LU-SGS, 2 orders, at most 50). The scheme is
+ * an aeroserv_steady_scheme of aeroserv/flow.h. */
+#define AEROSERV__DUAL_MAX_INNER 30
+#define AEROSERV__DUAL_ORDERS 4
+#define AEROSERV__DUAL_SCHEME AEROSERV_STEADY_NEWTON
+
 /* Threads a handle uses when its parameters say 0: one, unless the environment variable
  * OMP_NUM_THREADS is set (then OpenMP's number). 1 in a build without OpenMP. */
 int aeroserv__default_threads(void);

@@ -40,9 +40,9 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     memset(p, 0, sizeof *p);
     p->struct_size = sizeof *p;
     p->scheme = AEROSERV_COUPLED_DUAL;
-    p->dual_max_inner = 30;
-    p->dual_orders = 4.0;
-    p->dual_scheme = AEROSERV_STEADY_NEWTON;
+    p->dual_max_inner = AEROSERV__DUAL_MAX_INNER;
+    p->dual_orders = AEROSERV__DUAL_ORDERS;
+    p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
 }

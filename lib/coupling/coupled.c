@@ -19,9 +19,9 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->scheme = AEROSERV_COUPLED_DUAL; /* the program's defaults (since 0.3; 0.1-0.2: explicit, 100 inner) */
     p->pivot_x = 0.4;
     p->hinge_x = 0.75;
-    p->dual_max_inner = 30;
-    p->dual_orders = 4.0;
-    p->dual_scheme = AEROSERV_STEADY_NEWTON;
+    p->dual_max_inner = AEROSERV__DUAL_MAX_INNER;
+    p->dual_orders = AEROSERV__DUAL_ORDERS;
+    p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
 }

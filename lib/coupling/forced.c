@@ -34,9 +34,9 @@ void aeroserv_forced_params_init(aeroserv_forced_params *p)
     p->struct_size = sizeof *p;
     p->scheme = AEROSERV_COUPLED_DUAL;
     p->cycles = 3;
-    p->dual_max_inner = 30;
-    p->dual_orders = 4.0;
-    p->dual_scheme = AEROSERV_STEADY_NEWTON;
+    p->dual_max_inner = AEROSERV__DUAL_MAX_INNER;
+    p->dual_orders = AEROSERV__DUAL_ORDERS;
+    p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
 }
 

@@ -5,6 +5,8 @@
  * its keys. Then regenerate docs/cases.md and cases/default.ini (test_io fails
  * until they match; see docs/cases.md). Units follow docs/theory.md §1: lengths in
  * chords ("c"), no unit for counts and ratios. */
+#include "../common/common_internal.h"
+#include "aeroserv/version.h" /* AEROSERV__STR */
 #include "io_internal.h"
 
 #define N AEROSERV__CASE_NONE
@@ -102,8 +104,8 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     INT("motion", "cycles", "3", I, 1, 1000, I, "", "periods of the motion to simulate"),
     CHOICE("motion", "scheme", "dual", "dual|explicit", "time scheme: dual time stepping (BDF2, implicit) or the paper's explicit five-stage Runge-Kutta"),
     INT("motion", "steps_per_cycle", "0", I, 0, 100000000, I, "", "time steps per period; 0 = 64 with scheme = dual, else from the CFL number of [flow], rounded to a whole number per period"),
-    INT("motion", "dual_max_inner", "30", I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
-    REAL("motion", "dual_orders", "4", X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
+    INT("motion", "dual_max_inner", AEROSERV__STR(AEROSERV__DUAL_MAX_INNER), I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
+    REAL("motion", "dual_orders", AEROSERV__STR(AEROSERV__DUAL_ORDERS), X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
     CHOICE("motion", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("motion", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     CHOICE("motion", "start", "steady", "steady|freestream", "initial flow: the steady flow converged at the starting position, or the uniform freestream"),
@@ -135,8 +137,8 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     CHOICE("openloop", "scheme", "dual", "dual|explicit", "time scheme: dual time stepping (BDF2 flow, staggered BDF2 structure) or the paper's monolithic explicit five-stage Runge-Kutta"),
     INT("openloop", "steps_per_period", "0", I, 0, 100000000, I, "", "time steps per pitch period 2 pi/omega_alpha; 0 = 64 with scheme = dual, else from the CFL number of [flow]"),
     REAL("openloop", "periods", "15", X, 0, 100000, I, "", "length of the run in pitch periods (omega_alpha t / 2 pi)"),
-    INT("openloop", "dual_max_inner", "30", I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
-    REAL("openloop", "dual_orders", "4", X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
+    INT("openloop", "dual_max_inner", AEROSERV__STR(AEROSERV__DUAL_MAX_INNER), I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
+    REAL("openloop", "dual_orders", AEROSERV__STR(AEROSERV__DUAL_ORDERS), X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
     CHOICE("openloop", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("openloop", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     REAL("openloop", "h0", "0", I, -10, 10, I, "b", "initial plunge displacement h/b (positive down)"),
@@ -183,8 +185,8 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     INT("control", "samples", "400", I, 1, 10000000, I, "", "samples to run (the run lasts samples T_e)"),
     CHOICE("control", "scheme", "dual", "dual|explicit", "time scheme: dual time stepping or the paper's explicit five-stage Runge-Kutta"),
     INT("control", "steps_per_sample", "0", I, 0, 100000000, I, "", "flow steps per sampling time; 0 = 8 with scheme = dual, else from the CFL number of [flow]"),
-    INT("control", "dual_max_inner", "30", I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
-    REAL("control", "dual_orders", "4", X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
+    INT("control", "dual_max_inner", AEROSERV__STR(AEROSERV__DUAL_MAX_INNER), I, 1, 100000, I, "", "dual time: pseudo-time iterations per step, at most"),
+    REAL("control", "dual_orders", AEROSERV__STR(AEROSERV__DUAL_ORDERS), X, 0, 16, I, "", "dual time: inner iterations stop when the unsteady residual fell this many orders"),
     CHOICE("control", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("control", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     INT("control", "dual_passes", "1", I, 1, 8, I, "", "dual time: coupling passes per step: 1 staggered (structure predicted, then corrected), 2 or more strong coupling"),
