@@ -9,7 +9,8 @@
 #   validation/timestep_openloop.sh --report        print the table of existing results
 #   TS_SETS="--set openloop.dual_orders=3 --set openloop.dual_max_inner=400" TS_TAG=o3 ...
 #
-# Results in validation/results/timestep_openloop/<case>_<n or explicit><tag>/summary.txt.
+# Results in validation/results/timestep_openloop/<case>_<n or explicit><tag>/: summary.txt and
+# lco.txt (max |alpha| over the last 3 periods, frequency over 5: what --report reads).
 set -eu
 cd "$(dirname "$0")"
 report_only=0
@@ -21,25 +22,6 @@ steps=${TS_STEPS:-"16 32 64 128"}
 cases=${TS_CASES:-"fig08_naca0012_lco fig07_naca64a006_2dof"}
 out=results/timestep_openloop
 mkdir -p "$out"
-
-if [ $report_only -eq 0 ]; then
-  exe=$build/aeroserv
-  [ -x "$exe" ] || { echo "no $exe: build first (cmake --build $build)"; exit 1; }
-  for c in $cases; do
-    for n in $steps explicit; do
-      d="$out/${c}_$n$tag"
-      if [ "$n" = explicit ]; then
-        [ -n "$tag" ] && continue # the explicit run has no inner iterations
-        a="--set openloop.scheme=explicit"
-      else
-        a="--set openloop.scheme=dual --set openloop.steps_per_period=$n $sets"
-      fi
-      # shellcheck disable=SC2086
-      "$exe" openloop "../cases/$c.ini" $a --no-png --quiet --output "$d" || { echo "$c $n failed"; exit 1; }
-      rm -f "$d"/*.vtu
-    done
-  done
-fi
 
 # amplitude, zeta and omega/omega_alpha of a summary's response line
 resp() {
@@ -64,6 +46,29 @@ lco() {
       k++; c[k] = wt[i - 1] + (wt[i] - wt[i - 1]) * (mean - a[i - 1]) / (a[i] - a[i - 1]) }
     printf "%.4f %s\n", amax, (k > 1 ? sprintf("%.4f", (k - 1) / (c[k] - c[1])) : "-") }' "$1"
 }
+# the lco figures of a run: from its lco.txt, else from its history
+lco_of() { if [ -f "$1/lco.txt" ]; then cat "$1/lco.txt"; else lco "$1/openloop_history.csv"; fi; }
+
+if [ $report_only -eq 0 ]; then
+  exe=$build/aeroserv
+  [ -x "$exe" ] || { echo "no $exe: build first (cmake --build $build)"; exit 1; }
+  for c in $cases; do
+    for n in $steps explicit; do
+      d="$out/${c}_$n$tag"
+      if [ "$n" = explicit ]; then
+        [ -n "$tag" ] && continue # the explicit run has no inner iterations
+        a="--set openloop.scheme=explicit"
+      else
+        a="--set openloop.scheme=dual --set openloop.steps_per_period=$n $sets"
+      fi
+      # shellcheck disable=SC2086
+      "$exe" openloop "../cases/$c.ini" $a --no-png --quiet --output "$d" || { echo "$c $n failed"; exit 1; }
+      rm -f "$d"/*.vtu
+      lco "$d/openloop_history.csv" > "$d/lco.txt" # kept: the history is not (.gitignore)
+    done
+  done
+fi
+
 for c in $cases; do
   ref="$out/${c}_explicit"
   echo "$c: the last periods of the history (max |alpha| over 3, frequency over 5) against the explicit run;"
@@ -74,10 +79,10 @@ for c in $cases; do
     d="$out/${c}_$n$tag"
     [ "$n" = explicit ] && d=$ref
     [ -f "$d/summary.txt" ] || { printf '  %-12s (not run)\n' "$n"; continue; }
-    set -- $(lco "$d/openloop_history.csv"); amp=$1 w=$2
+    set -- $(lco_of "$d"); amp=$1 w=$2
     dv="-"
     if [ -f "$ref/summary.txt" ] && [ "$n" != explicit ]; then
-      set -- $(lco "$ref/openloop_history.csv")
+      set -- $(lco_of "$ref")
       dv=$(awk -v a="$amp" -v b="$1" -v w="$w" -v v="$2" 'BEGIN {
         da = sprintf("%+.2f%%", 100 * (a - b) / b);
         dw = (w == "-" || v == "-") ? "-" : sprintf("%+.2f%%", 100 * (w - v) / v);
