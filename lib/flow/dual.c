@@ -190,7 +190,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         aeroserv__flow_copy_state(f->w, f->w0, nn);
     }
 retry:;
-    double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl;
+    double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl, res_best = 0;
     int nk_bad = 0;
     for (int it = 1; it <= o.max_inner; it++) {
         if (o.scheme != AEROSERV_STEADY_RK5) {
@@ -206,6 +206,11 @@ retry:;
             }
             if (o.scheme == AEROSERV_STEADY_NEWTON) {
                 aeroserv__nk_stats ns;
+                if (it == 1 || res < res_best) { /* the iterate of least residual so far */
+                    res_best = res;
+                    st = aeroserv__flow_nk_keep(f, o.krylov_max);
+                    if (st != AEROSERV_OK) goto restore;
+                }
                 /* switched evolution relaxation from the previous iteration: the CFL number
                  * follows the residual's fall (at most doubling) and falls back, never below
                  * the floor, when the residual grows; after an iteration whose GMRES stalled
@@ -284,6 +289,19 @@ retry:;
             st = aeroserv__flow_breakdown(f, bad, f->w);
             goto restore;
         }
+    }
+    if (o.scheme == AEROSERV_STEADY_NEWTON && !r.converged && res_best > 0) {
+        /* At the cap the step ends on its iterate of least residual, not on its last: the
+         * Newton iterations are not monotone (docs/theory.md §7.1). The orders reported are
+         * those of the state kept. */
+        aeroserv__flow_eval(f, f->w, &sys);
+        double res = aeroserv__flow_rms_density(f);
+        if (!(res <= res_best)) {
+            aeroserv__flow_nk_restore(f);
+            aeroserv__flow_eval(f, f->w, &sys);
+            res = res_best;
+        }
+        r.orders = res > 0 ? log10(res0 / res) : 20.0;
     }
     if (moving && pass + 1 < o.passes) {
         /* the next pass: the grid of t_{n+1} again, from this pass's flow (strong coupling) */

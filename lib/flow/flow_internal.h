@@ -205,6 +205,11 @@ typedef struct aeroserv__nk_stats {
 } aeroserv__nk_stats;
 aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow_sys *sys, double cfl,
                                           const aeroserv__nk_opts *o, aeroserv__nk_stats *st);
+/* The Newton-Krylov iterations of a dual-time step are not monotone in the residual: keep
+ * the current state as the step's best iterate (allocates the solver on first use), and
+ * put the best back into f->w (docs/theory.md §7.1). */
+aeroserv_status aeroserv__flow_nk_keep(aeroserv_flow *f, int krylov_max);
+void aeroserv__flow_nk_restore(aeroserv_flow *f);
 void aeroserv__flow_nk_free(aeroserv_flow *f);
 /* For the unit tests: y = A x with the assembled first-order Jacobian of f->w (factor = 0),
  * or y = (ILU(0) of A)^-1 x (factor = 1); vectors interleaved, 4 per node. */

@@ -37,6 +37,7 @@ struct aeroserv__nk {
     double *h, *g, *cs, *sn, *y;
     double *ws[AEROSERV__NV]; /* perturbed state (structure of arrays) */
     double *ptd;            /* per node: V / dtau of the pseudo time */
+    double *best[AEROSERV__NV]; /* the iterate of least residual of a dual-time step (structure of arrays) */
     double w_rms;           /* RMS of the base state (finite-difference step) */
 };
 
@@ -60,7 +61,10 @@ void aeroserv__flow_nk_free(aeroserv_flow *f)
     free(k->cs);
     free(k->sn);
     free(k->y);
-    for (int c = 0; c < AEROSERV__NV; c++) free(k->ws[c]);
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        free(k->ws[c]);
+        free(k->best[c]);
+    }
     free(k->ptd);
     free(k);
     f->nk = NULL;
@@ -97,7 +101,9 @@ static aeroserv_status nk_alloc(aeroserv_flow *f, int m)
     k->ptd = aeroserv__malloc_array(nn, sizeof(double));
     int ok = k->rs && k->col && k->diag && k->epos && k->a && k->dinv && k->mark && k->v && k->z && k->r0 && k->rb &&
              k->h && k->g && k->cs && k->sn && k->y && k->ptd;
-    for (int c = 0; c < AEROSERV__NV && ok; c++) ok = (k->ws[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+    for (int c = 0; c < AEROSERV__NV && ok; c++)
+        ok = (k->ws[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL &&
+             (k->best[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
     if (!ok) {
         aeroserv__flow_nk_free(f);
         return aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "flow: out of memory (Newton-Krylov)");
@@ -503,6 +509,19 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
     for (size_t i = 0; i < nn; i++)
         for (int c = 0; c < AEROSERV__NV; c++) f->w[c][i] += scale * k->z[NB * i + c];
     return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv__flow_nk_keep(aeroserv_flow *f, int krylov_max)
+{
+    aeroserv_status s = nk_alloc(f, krylov_max);
+    if (s != AEROSERV_OK) return s;
+    aeroserv__flow_copy_state(f->nk->best, f->w, f->nn);
+    return AEROSERV_OK;
+}
+
+void aeroserv__flow_nk_restore(aeroserv_flow *f)
+{
+    if (f->nk) aeroserv__flow_copy_state(f->w, f->nk->best, f->nn);
 }
 
 /* ---- internal checks (tests/unit/test_newton.c) ---- */

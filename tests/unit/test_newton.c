@@ -239,6 +239,44 @@ static void dual_newton(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* ---- a capped step ends on its iterate of least residual ---- */
+/* NACA 64A006 at M 0.8 turned 8 deg at once, one dual-time step of 0.3 to 12 orders,
+ * capped at k = 1..20 Newton-Krylov iterations from the same start. The iterates are not
+ * monotone here: the last iterate's residual after 11, 12 and 13 iterations (2.34, 2.29,
+ * 2.22 orders) is worse than after 10 (2.85). */
+static void capped_keeps_best(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA64A006", 48, 12);
+    enum { KMAX = 20 };
+    double orders[KMAX + 1];
+    int dips = 0;
+    for (int k = 1; k <= KMAX; k++) {
+        aeroserv_flow *f = make_flow(m, 0.8, 0.0);
+        aeroserv_flow_steady_opts so;
+        aeroserv_flow_steady_opts_init(&so);
+        so.orders = 8;
+        assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_OK);
+        /* the pitch reaches 8 deg at the step's end, t = 0.3: an impulsive start */
+        pitch p = {8.0 * 3.14159265358979323846 / 180.0, 0.5 * 3.14159265358979323846 / 0.3, f->xi, f->yi};
+        aeroserv_flow_dual_opts o;
+        aeroserv_flow_dual_opts_init(&o);
+        o.scheme = AEROSERV_STEADY_NEWTON;
+        o.orders = 12;
+        o.max_inner = k;
+        aeroserv_flow_dual_report r;
+        assert_int_equal(aeroserv_flow_step_dual(f, 0.3, pitch_motion, &p, &o, &r), AEROSERV_OK);
+        assert_false(r.converged);
+        orders[k] = r.orders;
+        print_message("impulsive 8 deg, at most %2d Newton-Krylov iterations: %.3f orders\n", k, r.orders);
+        if (k > 1 && orders[k] < orders[k - 1]) dips++;
+        aeroserv_flow_destroy(f);
+    }
+    /* the returned state is the best of the first k iterates: never worse with more */
+    assert_int_equal(dips, 0);
+    aeroserv_mesh_destroy(m);
+}
+
 /* ---- robustness: a failing Newton-Krylov step is redone by LU-SGS ---- */
 static void fallback_lusgs(void **state)
 {
@@ -436,7 +474,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
         cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(transonic_held_switch),
-        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(bad_options),
+        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(capped_keeps_best), cmocka_unit_test(bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
