@@ -518,6 +518,10 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
             "steps stopped at the cap unconverged\n",
             dual_name(g), r->nw ? (double)r->inner_total / (double)r->nw : 0.0, g->max_inner, g->orders,
             r->unconverged, r->nw);
+    if (g->dual && op)
+        ADD("  dual time      open loop: %.1f inner iterations per step on average; %ld of %ld steps stopped at the "
+            "cap unconverged\n",
+            op->nw ? (double)op->inner_total / (double)op->nw : 0.0, op->unconverged, op->nw);
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
         "sample %ld\n",
         g->ap.n_modes, g->ap.lambda, g->ap.r_u, g->ap.learning_samples, g->ap.random_amplitude / DEG, g->ap.seed,
@@ -800,6 +804,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         if (app_subdir(sub, sizeof sub, dir, "open_loop") != 0 || run_loop(c, g, 1, &ck, &ro, prog, "open loop", ens_open) < 0)
             goto out;
         if (ro.status != AEROSERV_OK) app_error("open loop: %s", ro.msg);
+        if (g->dual && ro.unconverged > 0)
+            app_error("warning: open loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
+                      "dual_max_inner = %d) short of the %g orders asked",
+                      ro.unconverged, ro.nw, g->max_inner, g->orders);
         if (write_samples(sub, g, &ro, NULL) != 0 || write_steps(sub, g, &ro, NULL) != 0 ||
             aeroserv_closedloop_ensemble_get_member(ens_open, 0, &open) != AEROSERV_OK)
             goto out;
@@ -865,9 +873,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     stat_line(sum, cap, len, "last / first period after", es.last_over_first, 1);
     stat_line(sum, cap, len, "time to halve (periods)", es.t_half, 1);
     if (g->compare)
-        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s\n",
+        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s; %ld of %ld steps "
+            "stopped at the cap unconverged\n",
             open.envelope.before / DEG, open.envelope.first_after / DEG, open.envelope.last / DEG,
-            verdict_text(verdict_of(&open)));
+            verdict_text(verdict_of(&open)), open.unconverged, open.steps);
     if (out_write_text(dir, "summary.txt", sum) != 0) goto out;
     if (!o->quiet) {
         fputs(sum, stdout);
@@ -1030,6 +1039,10 @@ int cmd_closedloop(const app_options *o)
         app_error("warning: closed loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
                   "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
                   rc_closed.unconverged, rc_closed.nw, g.max_inner, g.orders);
+    if (g.dual && op && op->unconverged > 0)
+        app_error("warning: open loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
+                  "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
+                  op->unconverged, op->nw, g.max_inner, g.orders);
     if (rc_closed.spring_unconverged > 0)
         app_error("warning: closed loop: %ld grid moves stopped the flap-spring solve at its cap (100 000 sweeps) "
                   "short of 1e-10",
