@@ -499,6 +499,16 @@ static const char *dual_name(const cl_cfg *g)
     return g->dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS";
 }
 
+/* The terminal warning of a run (who: "closed loop", "open loop", "seed N") whose dual-time
+ * steps stopped at the inner cap; nothing when none did. */
+static void warn_capped(const char *who, const cl_result *r, const cl_cfg *g)
+{
+    if (g->dual && r->unconverged > 0)
+        app_error("warning: %s: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
+                  "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
+                  who, r->unconverged, r->nw, g->max_inner, g->orders);
+}
+
 /* The summary of a run (r, and op: the open loop, or NULL) into sum[cap]. */
 static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl_cfg *g, const cl_result *r,
                          const cl_result *op, const cl_paths *pp)
@@ -754,10 +764,7 @@ static int ensemble_member(const app_options *o, const aeroserv_case *c, cl_cfg 
     int rc = -1;
     if (run_loop(c, g, 0, &ck, &r, prog, label, ens) < 0) goto out;
     if (r.status != AEROSERV_OK) app_error("seed %ld: %s", seed, r.msg);
-    if (g->dual && r.unconverged > 0)
-        app_error("warning: seed %ld: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
-                  "dual_max_inner = %d) short of the %g orders asked",
-                  seed, r.unconverged, r.nw, g->max_inner, g->orders);
+    warn_capped(label, &r, g);
     if (write_samples(sub, g, &r, NULL) != 0 || write_steps(sub, g, &r, NULL) != 0) goto out;
     char sum[8192];
     const cl_paths pp = {"", "", chk, ""};
@@ -804,10 +811,7 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         if (app_subdir(sub, sizeof sub, dir, "open_loop") != 0 || run_loop(c, g, 1, &ck, &ro, prog, "open loop", ens_open) < 0)
             goto out;
         if (ro.status != AEROSERV_OK) app_error("open loop: %s", ro.msg);
-        if (g->dual && ro.unconverged > 0)
-            app_error("warning: open loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
-                      "dual_max_inner = %d) short of the %g orders asked",
-                      ro.unconverged, ro.nw, g->max_inner, g->orders);
+        warn_capped("open loop", &ro, g);
         if (write_samples(sub, g, &ro, NULL) != 0 || write_steps(sub, g, &ro, NULL) != 0 ||
             aeroserv_closedloop_ensemble_get_member(ens_open, 0, &open) != AEROSERV_OK)
             goto out;
@@ -1035,14 +1039,8 @@ int cmd_closedloop(const app_options *o)
     if (write_samples(dir, &g, &rc_closed, op) != 0 || write_steps(dir, &g, &rc_closed, op) != 0) goto out;
 
     /* summary */
-    if (g.dual && rc_closed.unconverged > 0)
-        app_error("warning: closed loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
-                  "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
-                  rc_closed.unconverged, rc_closed.nw, g.max_inner, g.orders);
-    if (g.dual && op && op->unconverged > 0)
-        app_error("warning: open loop: %ld of %ld dual-time steps stopped at the inner-iteration cap ([control] "
-                  "dual_max_inner = %d) short of the %g orders asked (docs/theory.md §7.1)",
-                  op->unconverged, op->nw, g.max_inner, g.orders);
+    warn_capped("closed loop", &rc_closed, &g);
+    if (op) warn_capped("open loop", op, &g);
     if (rc_closed.spring_unconverged > 0)
         app_error("warning: closed loop: %ld grid moves stopped the flap-spring solve at its cap (100 000 sweeps) "
                   "short of 1e-10",
