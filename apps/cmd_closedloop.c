@@ -28,7 +28,7 @@ typedef struct cl_cfg {
     double dt;                     /* flow step */
     double dt_stable;              /* explicit stable step of the steady flow */
     long nps, samples;
-    int dual, max_inner, dual_scheme, dual_passes;
+    int dual, max_inner, dual_scheme, dual_passes, dual_start;
     double orders, dual_cfl;
     int compare;
     aeroserv_adaptive_params ap;   /* without the handles */
@@ -218,6 +218,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     cp.dual_scheme = g->dual_scheme;
     cp.dual_cfl = g->dual_cfl;
     cp.dual_passes = g->dual_passes;
+    cp.dual_start = g->dual_start;
     cp.checkpoint_path = ck->write;
     cp.checkpoint_every = ck->write ? g->checkpoint_every : 0;
     cp.log = log_cb;
@@ -939,6 +940,7 @@ int cmd_closedloop(const app_options *o)
         g.dual_scheme = clp.dual_scheme;
         g.dual_cfl = clp.dual_cfl;
         g.dual_passes = clp.dual_passes;
+        g.dual_start = clp.dual_start;
     }
     aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
     {

@@ -5,8 +5,9 @@
  * `explicit_periods` (its cost per period is then extrapolated).
  *   openloop [NACA64A006:ns:nl] [periods=15] [explicit_periods=0.5] [steps_per_period=64] [inner]
  * inner: "default" (the library's dual-time defaults: Newton-Krylov, the held JST switch,
- * 4 orders, at most 30) or "0.2" (LU-SGS, the switch of the iterate, 2 orders, at most 100:
- * the figures of bench/README.md before 0.3). */
+ * 4 orders, at most 30, the inner iterations started from the extrapolated state), "w^n"
+ * (the same started from w^n, as before the predictor) or "0.2" (LU-SGS, the switch of the
+ * iterate, 2 orders, at most 100, from w^n: the figures of bench/README.md before 0.3). */
 #include <aeroserv/coupled.h>
 #include <aeroserv/deform.h>
 #include <math.h>
@@ -16,10 +17,10 @@
 
 typedef struct run {
     double wall, periods, h, alpha, beta;
-    long steps, inner, capped;
+    long steps, inner, capped, krylov;
 } run;
 
-static run simulate(const char *spec, int scheme, double periods, int spp, int old_inner)
+static run simulate(const char *spec, int scheme, double periods, int spp, int old_inner, int from_wn)
 {
     aeroserv_mesh *m = bench_mesh(spec);
     aeroserv_flow_params fp;
@@ -69,6 +70,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp, int o
         cp.dual_orders = 2;
         cp.dual_scheme = AEROSERV_STEADY_LUSGS;
     }
+    if (old_inner || from_wn) cp.dual_start = AEROSERV_DUAL_START_PREVIOUS;
     aeroserv_coupled *c = NULL;
     if (aeroserv_coupled_create(&cp, &c) != AEROSERV_OK) exit(1);
     double dq[3] = {-0.01 * wa / 0.5, 0, 0};
@@ -76,6 +78,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp, int o
     run r;
     memset(&r, 0, sizeof r);
     long n = (long)ceil(periods * period / dt);
+    const long krylov0 = aeroserv_flow_get_krylov_total(f);
     double t0 = bench_now();
     for (long k = 0; k < n; k++) {
         if (aeroserv_coupled_step(c) != AEROSERV_OK) {
@@ -87,6 +90,7 @@ static run simulate(const char *spec, int scheme, double periods, int spp, int o
         r.inner += rep.inner;
     }
     r.wall = bench_now() - t0;
+    r.krylov = aeroserv_flow_get_krylov_total(f) - krylov0;
     r.steps = n;
     r.capped = aeroserv_coupled_get_unconverged(c);
     r.periods = (double)n * dt / period;
@@ -109,15 +113,21 @@ int main(int argc, char **argv)
     double periods = argc > 2 ? atof(argv[2]) : 15, pexp = argc > 3 ? atof(argv[3]) : 0.5;
     int spp = argc > 4 ? atoi(argv[4]) : 64;
     const int old_inner = argc > 5 && strcmp(argv[5], "0.2") == 0;
-    run dual = simulate(spec, AEROSERV_COUPLED_DUAL, periods, spp, old_inner);
+    const int from_wn = argc > 5 && strcmp(argv[5], "w^n") == 0;
+    run dual = simulate(spec, AEROSERV_COUPLED_DUAL, periods, spp, old_inner, from_wn);
     printf("mesh           %s\n", spec);
     printf("dual time      %.2f periods, %ld steps (%d per period), inner iterations %s: %.1f per step, %ld steps at "
            "the cap: %.2f s, %.2f s per period\n",
-           dual.periods, dual.steps, spp, old_inner ? "of 0.2 (LU-SGS, 2 orders, at most 100)" : "at the defaults",
+           dual.periods, dual.steps, spp, old_inner ? "of 0.2 (LU-SGS, 2 orders, at most 100)"
+           : from_wn ? "at the defaults, started from w^n"
+                     : "at the defaults",
            (double)dual.inner / (double)dual.steps, dual.capped, dual.wall, dual.wall / dual.periods);
+    if (dual.krylov > 0)
+        printf("               GMRES: %.1f iterations per inner iteration, %.1f per step\n",
+               (double)dual.krylov / (double)dual.inner, (double)dual.krylov / (double)dual.steps);
     printf("               final h/b %+.5f, alpha %+.4f deg, beta %+.4f deg\n", dual.h, dual.alpha, dual.beta);
     if (pexp > 0) {
-        run ex = simulate(spec, AEROSERV_COUPLED_EXPLICIT, pexp, 0, 0);
+        run ex = simulate(spec, AEROSERV_COUPLED_EXPLICIT, pexp, 0, 0, 0);
         printf("explicit RK5   %.2f periods, %ld steps: %.2f s, %.2f s per period (%.0f s for %g periods)\n", ex.periods,
                ex.steps, ex.wall, ex.wall / ex.periods, ex.wall / ex.periods * periods, periods);
         printf("speed-up       %.1fx per period\n", (ex.wall / ex.periods) / (dual.wall / dual.periods));

@@ -25,8 +25,11 @@ extern "C" {
 /** @brief Opaque coupled system (coupled.h). */
 typedef struct aeroserv_coupled aeroserv_coupled;
 
-/** @brief The checkpoint format version this library writes, and the newest it reads. @since 0.1 */
-#define AEROSERV_CHECKPOINT_VERSION 1
+/** @brief The checkpoint format version this library writes, and the newest it reads (2 since
+ *         0.3: adds the dual-time level two steps back, section FLM2; version 1 files are
+ *         read, and their next step starts its inner iterations from the linear
+ *         extrapolation; docs/checkpoint.md). @since 0.1 */
+#define AEROSERV_CHECKPOINT_VERSION 2
 
 /**
  * @brief What a checkpoint file holds, from aeroserv_checkpoint_get_info().

@@ -67,6 +67,8 @@ typedef struct aeroserv_closedloop_params {
      *  of aeroserv_adaptive_params (prefixed "adaptive."), or of the coupled system's
      *  parameters (prefixed "coupled."), a static string; else NULL. */
     const char **error_field;
+    int dual_start;                            /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
+                                                    default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
 } aeroserv_closedloop_params;
 
 /** @brief What the run did so far. */

@@ -70,6 +70,10 @@ typedef struct aeroserv_coupled_params {
      *  the flow converged on it (strong coupling; aeroserv_flow_dual_opts.passes);
      *  docs/theory.md §9. @since 0.3 */
     int dual_passes;
+    /** dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h; default
+     *  AEROSERV_DUAL_START_EXTRAPOLATED; AEROSERV_DUAL_START_PREVIOUS: w^n, as before 0.3's
+     *  predictor); docs/theory.md §7.4. @since 0.3 */
+    int dual_start;
 } aeroserv_coupled_params;
 
 /** @brief What the last step did. */

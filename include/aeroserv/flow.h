@@ -232,6 +232,19 @@ AEROSERV_API aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *flow, do
 AEROSERV_API aeroserv_status aeroserv_flow_step(aeroserv_flow *flow, double dt, aeroserv_flow_motion_fn motion,
                                                 void *user);
 
+/** @brief Where the inner iterations of a dual-time step start (docs/theory.md §7.4). @since 0.3 */
+enum aeroserv_dual_start {
+    /** From w^n, the state of the step's start (before 0.3). */
+    AEROSERV_DUAL_START_PREVIOUS = 0,
+    /** From w^n extrapolated to t_{n+1}: quadratically through w^n, w^{n-1}, w^{n-2} where the
+     *  last two steps had this step's size, linearly through w^n, w^{n-1} where only the last
+     *  one had, w^n otherwise, and w^n again where the extrapolation's residual is not below
+     *  that of w^n. The orders of convergence are still counted from the residual of w^n, so
+     *  the tolerance means what it meant; the converged step differs by less than it. With
+     *  the LU-SGS and Newton-Krylov schemes (RK5 starts from w^n). */
+    AEROSERV_DUAL_START_EXTRAPOLATED = 1
+};
+
 /** @brief Options of aeroserv_flow_step_dual(). Initialise with aeroserv_flow_dual_opts_init(). */
 typedef struct aeroserv_flow_dual_opts {
     size_t struct_size;      /**< set by dual_opts_init */
@@ -255,6 +268,8 @@ typedef struct aeroserv_flow_dual_opts {
     int mg_levels;           /**< LU-SGS: coarse levels of agglomeration multigrid, 0..8 (default 0: single
                                   grid; docs/theory.md §7.2) @since 0.3 */
     int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
+    int start;               /**< where the inner iterations start: enum aeroserv_dual_start (default
+                                  AEROSERV_DUAL_START_EXTRAPOLATED) @since 0.3 */
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */

@@ -64,6 +64,8 @@ typedef struct aeroserv_forced_params {
     char *error_text;              /**< optional buffer for a failed create's message */
     size_t error_text_size;        /**< its size */
     const char **error_field;      /**< optional: the refused member's name (see aeroserv_case_key_of) */
+    int dual_start;                /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
+                                        default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
 } aeroserv_forced_params;
 
 /** @brief One row of the history: the motion and the loads after a step. */

@@ -54,6 +54,8 @@ typedef struct aeroserv_openloop_params {
     void *log_user;                  /**< its user pointer */
     char *error_text;                /**< optional buffer for a failed create's message */
     size_t error_text_size;          /**< its size */
+    int dual_start;                  /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
+                                          default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
 } aeroserv_openloop_params;
 
 /** @brief One row of the history: the state after a step (row 0: the initial state). */

@@ -45,6 +45,7 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
+    p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
 }
 
 aeroserv_status aeroserv_closedloop_choose_steps(int scheme, long steps_per_sample, double t_e, double dt_stable,
@@ -135,7 +136,7 @@ aeroserv_status aeroserv_closedloop_create(const aeroserv_closedloop_params *p, 
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     const char *field = NULL;
     const aeroserv__coupled_run run = {p->scheme,   r->dt,          p->dual_max_inner, p->dual_orders, p->dual_scheme,
-                                       p->dual_cfl, p->dual_passes, p->log,            p->log_user};
+                                       p->dual_cfl, p->dual_passes, p->log,            p->log_user, p->dual_start};
     st = aeroserv__coupled_create_about(p->flow, p->structure, p->deformer, &run, err, sizeof err, &field, &r->cpl);
     if (st != AEROSERV_OK) {
         st = aeroserv__fail_field(&e, st, field, "%s", err[0] ? err : aeroserv_strerror(st));

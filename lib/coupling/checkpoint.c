@@ -47,9 +47,9 @@ enum {
     H_RESERVED = 124
 };
 
-/* Sections of format version 1, in file order: the flow's (FLOS FLOW FLM1 GRID EDGE WALL
- * FARF, written and read by lib/flow/flow_checkpoint.c), the deformer's (DEFM), the coupled
- * system's (STRC) and the caller's blob (USER). */
+/* Sections of format version 2, in file order: the flow's (FLOS FLOW FLM1 GRID EDGE WALL
+ * FARF FLM2, written and read by lib/flow/flow_checkpoint.c), the deformer's (DEFM), the
+ * coupled system's (STRC) and the caller's blob (USER). Version 1 had all but FLM2. */
 enum { S_DEFM = AEROSERV__FLOW_SECTIONS, S_STRC, S_USER, S_COUNT };
 
 static const char *section_tag(int s)
@@ -278,7 +278,10 @@ static aeroserv_status parse_file(aeroserv__err *e, const char *path, const unsi
     }
     if (pos != end) BAD("%s: %zu bytes after the last section", path, end - pos);
     for (int k = 0; k < S_COUNT; k++)
-        if (!cf->sec[k]) BAD("%s: section '%s' missing", path, section_tag(k));
+        if (!cf->sec[k] && !(k == AEROSERV__FLOW_SECTION_FLM2 && cf->version < 2))
+            BAD("%s: section '%s' missing", path, section_tag(k));
+    if (cf->version < 2 && cf->sec[AEROSERV__FLOW_SECTION_FLM2])
+        BAD("%s: section 'FLM2' in a format version %u file (it came with version 2)", path, cf->version);
     if (get_u64(cf->sec[S_STRC]) != s->ndof)
         BAD("%s: section 'STRC' holds %llu degrees of freedom, the header %llu", path,
             (unsigned long long)get_u64(cf->sec[S_STRC]), (unsigned long long)s->ndof);

@@ -24,6 +24,7 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
+    p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
 }
 
 long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c) { return c ? c->unconverged : 0; }
@@ -119,6 +120,11 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
                             p->dual_max_inner, p->dual_orders);
         goto fail;
     }
+    if (p->dual_start != AEROSERV_DUAL_START_PREVIOUS && p->dual_start != AEROSERV_DUAL_START_EXTRAPOLATED) {
+        st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dual_start", "coupled: dual_start = %d: unknown",
+                                  p->dual_start);
+        goto fail;
+    }
     if (p->dual_passes < 1 || p->dual_passes > 8) {
         st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dual_passes",
                                   "coupled: dual_passes = %d: out of range (1 to 8)", p->dual_passes);
@@ -193,6 +199,7 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     c->dual_scheme = p->dual_scheme;
     c->dual_cfl = p->dual_cfl;
     c->dual_passes = p->dual_passes;
+    c->dual_start = p->dual_start;
     c->n = aeroserv_structure_get_ndof(c->st);
     c->nn = aeroserv_flow_get_n_nodes(p->flow);
     c->gx = aeroserv__malloc_array(2 * c->nn, sizeof(double));
@@ -404,6 +411,7 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         o.scheme = c->dual_scheme;
         o.cfl = c->dual_cfl;
         o.passes = c->dual_passes;
+        o.start = c->dual_start;
         aeroserv_flow_dual_report r;
         st = aeroserv_flow_step_dual(c->flow, c->dt, dual_motion, c, &o, &r);
         if (st != AEROSERV_OK) {
@@ -476,6 +484,7 @@ aeroserv_status aeroserv__coupled_create_about(aeroserv_flow *flow, aeroserv_str
     cp.dual_scheme = run->dual_scheme;
     cp.dual_cfl = run->dual_cfl;
     cp.dual_passes = run->dual_passes > 0 ? run->dual_passes : 1;
+    cp.dual_start = run->dual_start;
     cp.log = run->log;
     cp.log_user = run->log_user;
     cp.error_text = err;

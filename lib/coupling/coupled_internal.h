@@ -18,6 +18,7 @@ struct aeroserv_coupled {
     int dual_max_inner, dual_scheme;
     double dual_orders, dual_cfl;
     int dual_passes;                       /* coupling passes per dual step */
+    int dual_start;                        /* enum aeroserv_dual_start */
     long unconverged;                      /* dual steps that stopped at the inner cap */
     long spring_unconverged;               /* grid moves whose flap-spring solve stopped at its cap */
     int last_unconverged;                  /* the last step did */

@@ -19,6 +19,7 @@ typedef struct aeroserv__coupled_run {
     int dual_passes; /* 0: 1 */
     aeroserv_log_fn log;
     void *log_user;
+    int dual_start; /* enum aeroserv_dual_start */
 } aeroserv__coupled_run;
 
 /* aeroserv_coupled_create() of flow, structure and deformer with pivot and hinge the

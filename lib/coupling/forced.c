@@ -38,6 +38,7 @@ void aeroserv_forced_params_init(aeroserv_forced_params *p)
     p->dual_orders = AEROSERV__DUAL_ORDERS;
     p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
+    p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
 }
 
 void aeroserv_forced_destroy(aeroserv_forced *r)
@@ -137,6 +138,8 @@ aeroserv_status aeroserv_forced_create(const aeroserv_forced_params *pp, aeroser
     if (!(p.dual_cfl > 0)) REFUSE("dual_cfl", "forced: dual_cfl = %g: must be > 0", p.dual_cfl);
     if (p.dual_scheme != AEROSERV_STEADY_LUSGS && p.dual_scheme != AEROSERV_STEADY_NEWTON)
         REFUSE("dual_scheme", "forced: dual_scheme = %d: unknown", p.dual_scheme);
+    if (p.dual_start != AEROSERV_DUAL_START_PREVIOUS && p.dual_start != AEROSERV_DUAL_START_EXTRAPOLATED)
+        REFUSE("dual_start", "forced: dual_start = %d: unknown", p.dual_start);
 
     r = calloc(1, sizeof *r);
     if (!r) {
@@ -256,6 +259,7 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
         dopt.orders = r->p.dual_orders;
         dopt.scheme = r->p.dual_scheme;
         dopt.cfl = r->p.dual_cfl;
+        dopt.start = r->p.dual_start;
         aeroserv_flow_dual_report drep;
         memset(&drep, 0, sizeof drep);
         st = aeroserv_flow_step_dual(r->flow, r->dt, motion_cb, r, &dopt, &drep);

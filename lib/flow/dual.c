@@ -23,6 +23,27 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->passes = 1;
     o->mg_levels = 0;
     o->mg_cycle = 1;
+    o->start = AEROSERV_DUAL_START_EXTRAPOLATED;
+}
+
+/* The start of a step's inner iterations (docs/theory.md §7.4): w^n extrapolated to t_{n+1}
+ * through the last two or three time levels (quadratic where the last two steps had this
+ * step's size, linear where only the last one had). Returns 0 where there is no history. */
+static int extrapolate(aeroserv_flow *f, double dt)
+{
+    const size_t nn = f->nn;
+    if (!(f->dt_prev > 0)) return 0;
+    const double r = dt / f->dt_prev;
+    const int quad = fabs(f->dt_prev - dt) <= 1e-12 * dt && fabs(f->dt_prev2 - dt) <= 1e-12 * dt;
+    for (int q = 0; q < AEROSERV__NV; q++) {
+        double *w = f->w[q];
+        const double *w1 = f->wm1[q], *w2 = f->wm2[q];
+        if (quad)
+            for (size_t i = 0; i < nn; i++) w[i] = 3.0 * (w[i] - w1[i]) + w2[i];
+        else
+            for (size_t i = 0; i < nn; i++) w[i] += r * (w[i] - w1[i]);
+    }
+    return 1;
 }
 
 /* Put the grid of t_{n+1} from the motion callback (stage) in place: swept areas S(n->n+1)
@@ -114,12 +135,13 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     if (o.max_inner < 1 || !(o.orders > 0) || !(o.cfl > 0) || !(o.omega >= 1 && o.omega <= 4) ||
         (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5 && o.scheme != AEROSERV_STEADY_NEWTON) ||
         o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1) || o.passes < 1 ||
-        o.passes > 8 || o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2)
+        o.passes > 8 || o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2 ||
+        (o.start != AEROSERV_DUAL_START_PREVIOUS && o.start != AEROSERV_DUAL_START_EXTRAPOLATED))
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
-                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d)",
+                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d, start %d)",
                               o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes,
-                              o.mg_levels, o.mg_cycle);
+                              o.mg_levels, o.mg_cycle, o.start);
     if (o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5) {
         aeroserv_status ms = aeroserv__flow_mg_build(f, o.mg_levels);
         if (ms != AEROSERV_OK) return ms;
@@ -180,7 +202,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * Newton-Krylov step that still fails (or meets a singular ILU pivot) is done again by
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
-    int spent = 0, pass = 0;
+    int spent = 0, pass = 0, fresh = 1; /* fresh: the first attempt (no restart, no fallback) */
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -191,15 +213,30 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     }
 retry:;
     double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl, res_best = 0;
-    int nk_bad = 0;
+    int nk_bad = 0, predicted = 0;
+    if (fresh && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
+        /* the residual of w^n stays the reference of the orders; the iterations start from
+         * the extrapolation where its residual is below it (docs/theory.md §7.4) */
+        aeroserv__flow_eval(f, f->w, &sys);
+        const double rn = aeroserv__flow_rms_density(f);
+        res0 = rn > 0 ? rn : 1e-300;
+        predicted = extrapolate(f, dt);
+    }
+    fresh = 0;
     for (int it = 1; it <= o.max_inner; it++) {
         if (o.scheme != AEROSERV_STEADY_RK5) {
             aeroserv__flow_eval(f, f->w, &sys);
             double res = aeroserv__flow_rms_density(f);
-            if (it == 1) res0 = res > 0 ? res : 1e-300;
+            if (it == 1 && predicted && !(res < res0)) { /* no better than w^n: start there */
+                aeroserv__flow_copy_state(f->w, f->w0, nn);
+                aeroserv__flow_eval(f, f->w, &sys);
+                res = res0;
+                predicted = 0;
+            }
+            if (it == 1 && !predicted) res0 = res > 0 ? res : 1e-300;
             r.inner = it;
             r.orders = res > 0 ? log10(res0 / res) : 20.0;
-            if (it > 1 && r.orders >= o.orders) {
+            if ((it > 1 || predicted) && r.orders >= o.orders) {
                 r.converged = 1;
                 r.inner = it - 1;
                 break;
@@ -315,6 +352,8 @@ retry:;
     }
     r.inner += spent;
     /* shift the time levels */
+    aeroserv__flow_copy_state(f->wm2, f->wm1, nn);
+    f->dt_prev2 = f->dt_prev;
     aeroserv__flow_copy_state(f->wm1, f->w0, nn);
     memcpy(f->volm1, f->vol0, nn * sizeof(double));
     memcpy(f->se_prev, f->se_now, f->ne * sizeof(double));

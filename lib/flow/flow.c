@@ -95,6 +95,7 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     free(f->flap_face);
     free(f->lame);
     for (int c = 0; c < AEROSERV__NV; c++) free(f->wm1[c]);
+    for (int c = 0; c < AEROSERV__NV; c++) free(f->wm2[c]);
     free(f->volm1);
     free(f->se_prev);
     free(f->se_now);
@@ -246,6 +247,7 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     ok &= (f->se = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->lame = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     for (int c = 0; c < AEROSERV__NV; c++) ok &= (f->wm1[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
+    for (int c = 0; c < AEROSERV__NV; c++) ok &= (f->wm2[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
     ok &= (f->volm1 = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
     ok &= (f->se_prev = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
     ok &= (f->se_now = aeroserv__calloc_array(ne, sizeof(double))) != NULL;
@@ -349,7 +351,7 @@ aeroserv_status aeroserv_flow_reset(aeroserv_flow *f)
     static_metrics(f);
     set_freestream(f);
     f->time = 0;
-    f->dt_prev = 0;
+    f->dt_prev = f->dt_prev2 = 0;
     aeroserv__err_clear(&f->err);
     return AEROSERV_OK;
 }
@@ -638,7 +640,7 @@ aeroserv_status aeroserv_flow_step(aeroserv_flow *f, double dt, aeroserv_flow_mo
         }
     }
     f->time += dt;
-    f->dt_prev = 0; /* an explicit step breaks the BDF2 history */
+    f->dt_prev = f->dt_prev2 = 0; /* an explicit step breaks the BDF2 history */
     return AEROSERV_OK;
 restore:
     aeroserv__flow_copy_state(f->w, f->w0, nn);
@@ -793,7 +795,7 @@ aeroserv_status aeroserv_flow_set_state(aeroserv_flow *f, const double *rho, con
                               (f->gamma - 1.0) * (e[bad] - 0.5 * (mx[bad] * mx[bad] + my[bad] * my[bad]) / r));
     }
     for (int c = 0; c < AEROSERV__NV; c++) memcpy(f->w[c], src[c], n * sizeof(double));
-    f->dt_prev = 0; /* the next dual-time step starts again with BDF1 */
+    f->dt_prev = f->dt_prev2 = 0; /* the next dual-time step starts again with BDF1 */
     return AEROSERV_OK;
 }
 
@@ -908,6 +910,6 @@ aeroserv_status aeroserv_flow_set_grid(aeroserv_flow *f, const double *x, const 
             return st;
         }
     }
-    f->dt_prev = 0;
+    f->dt_prev = f->dt_prev2 = 0;
     return AEROSERV_OK;
 }

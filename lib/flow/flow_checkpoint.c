@@ -1,10 +1,12 @@
 /* The flow solver's sections of a coupled checkpoint (docs/checkpoint.md). */
 #include "flow_checkpoint.h"
 
+#include <string.h>
+
 #include "../common/bytes_internal.h"
 #include "flow_internal.h"
 
-static const char TAG[AEROSERV__FLOW_SECTIONS][5] = {"FLOS", "FLOW", "FLM1", "GRID", "EDGE", "WALL", "FARF"};
+static const char TAG[AEROSERV__FLOW_SECTIONS][5] = {"FLOS", "FLOW", "FLM1", "GRID", "EDGE", "WALL", "FARF", "FLM2"};
 
 void aeroserv__flow_ckpt_sizes(const aeroserv_flow *f, aeroserv__flow_sizes *s)
 {
@@ -25,7 +27,8 @@ uint64_t aeroserv__flow_ckpt_len(int k, const aeroserv__flow_sizes *s)
     case 3: return 8 * 3 * s->nn;
     case 4: return 8 * 5 * s->ne;
     case 5: return 8 * 5 * s->nwall;
-    default: return 8 * 5 * s->nfar;
+    case 6: return 8 * 5 * s->nfar;
+    default: return 8 * ((uint64_t)AEROSERV__NV * s->nn + 1);
     }
 }
 
@@ -72,7 +75,11 @@ void aeroserv__flow_ckpt_save(const aeroserv_flow *f, int k, unsigned char *p)
         aeroserv__w_arr(&w, f->se_now, ne);
         break;
     case 5: save_bnodes(&w, &f->wall, f->sw_prev_wall, f->sw_now_wall); break;
-    default: save_bnodes(&w, &f->far, f->sw_prev_far, f->sw_now_far); break;
+    case 6: save_bnodes(&w, &f->far, f->sw_prev_far, f->sw_now_far); break;
+    default:
+        for (int q = 0; q < AEROSERV__NV; q++) aeroserv__w_arr(&w, f->wm2[q], nn);
+        aeroserv__w_f64(&w, f->dt_prev2);
+        break;
     }
 }
 
@@ -119,7 +126,16 @@ void aeroserv__flow_ckpt_load(aeroserv_flow *f, int k, const unsigned char *p)
         aeroserv__r_arr(&r, f->se_now, ne);
         break;
     case 5: load_bnodes(&r, &f->wall, f->sw_prev_wall, f->sw_now_wall); break;
-    default: load_bnodes(&r, &f->far, f->sw_prev_far, f->sw_now_far); break;
+    case 6: load_bnodes(&r, &f->far, f->sw_prev_far, f->sw_now_far); break;
+    default:
+        if (!p) { /* a version-1 file */
+            for (int q = 0; q < AEROSERV__NV; q++) memset(f->wm2[q], 0, nn * sizeof(double));
+            f->dt_prev2 = 0;
+            break;
+        }
+        for (int q = 0; q < AEROSERV__NV; q++) aeroserv__r_arr(&r, f->wm2[q], nn);
+        f->dt_prev2 = aeroserv__r_f64(&r);
+        break;
     }
 }
 

@@ -10,8 +10,9 @@
 
 /* The flow's sections, in file order: FLOS (scalars), FLOW (state), FLM1 (state and cell
  * volumes of the previous step), GRID, EDGE (edge normals and swept areas), WALL and FARF
- * (boundary-node normals and swept areas). */
-enum { AEROSERV__FLOW_SECTIONS = 7 };
+ * (boundary-node normals and swept areas), FLM2 (the state two steps back and the step
+ * before the last: the start of the inner iterations; format version 2). */
+enum { AEROSERV__FLOW_SECTIONS = 8, AEROSERV__FLOW_SECTION_FLM2 = 7 };
 
 /* The sizes a flow checkpoint is laid out by. */
 typedef struct aeroserv__flow_sizes {
@@ -25,7 +26,9 @@ const char *aeroserv__flow_ckpt_tag(int k);
 uint64_t aeroserv__flow_ckpt_len(int k, const aeroserv__flow_sizes *s);
 
 /* Write section k (aeroserv__flow_ckpt_len bytes at p); restore it from p (validated by
- * the caller: tag, length and sizes). */
+ * the caller: tag, length and sizes). FLM2 may be restored from NULL (a version-1 file):
+ * no history two steps back, so the next step's inner iterations start from the linear
+ * extrapolation. */
 void aeroserv__flow_ckpt_save(const aeroserv_flow *f, int k, unsigned char *p);
 void aeroserv__flow_ckpt_load(aeroserv_flow *f, int k, const unsigned char *p);
 

@@ -79,6 +79,8 @@ struct aeroserv_flow {
     int moving;                      /* grid differs from the initial one */
     /* dual time stepping: previous time level and the areas swept over the previous step */
     double *wm1[AEROSERV__NV];       /* w^{n-1} */
+    double *wm2[AEROSERV__NV];       /* w^{n-2}: the start of the inner iterations (dual.c) */
+    double dt_prev2;                 /* the step before dt_prev (0: none, or not dual time) */
     double *volm1;                   /* V^{n-1} */
     double *se_prev, *se_now;        /* per edge: S(n-1 -> n), S(n -> n+1) */
     double *sw_prev_wall, *sw_prev_far, *sw_now_wall, *sw_now_far;

@@ -24,7 +24,7 @@ typedef struct rig_spec {
     int dual_max_inner;         /* 0: default */
     double dual_orders;         /* 0: default */
     int dual_scheme;            /* 0: default (Newton-Krylov since 0.3); AEROSERV_STEADY_NEWTON */
-    int inner_0_2;              /* nonzero: the inner scheme of 0.1-0.2 (LU-SGS, the JST switch of the iterate) */
+    int inner_0_2;              /* nonzero: the inner scheme of 0.1-0.2 (LU-SGS, the JST switch of the iterate, from w^n) */
     double hinge_x;             /* > 0: the flap hinge of flow, deformer and coupled system; 0: none */
     double sor_omega;           /* > 0: the deformer's SOR factor; 0: its default */
     int dual_passes;            /* > 0: coupling passes per dual step; 0: the default (1) */
@@ -146,6 +146,7 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     if (p->dual_orders > 0) cp.dual_orders = p->dual_orders;
     if (p->dual_scheme) cp.dual_scheme = p->dual_scheme;
     if (p->inner_0_2) cp.dual_scheme = AEROSERV_STEADY_LUSGS;
+    if (p->inner_0_2) cp.dual_start = AEROSERV_DUAL_START_PREVIOUS;
     if (p->dual_passes > 0) cp.dual_passes = p->dual_passes;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }

@@ -193,6 +193,40 @@ static uint64_t le64(const unsigned char *p)
     return v;
 }
 
+static void put_le(unsigned char *p, uint64_t v, int bytes)
+{
+    for (int k = 0; k < bytes; k++) p[k] = (unsigned char)(v >> (8 * k));
+}
+
+/* The image of a checkpoint without its section `tag`, stamped as format `version`, with
+ * the header's file size, section count and the trailing checksum made consistent again. */
+static unsigned char *strip_section(const unsigned char *img, size_t n, const char *tag, unsigned version, size_t *out_n)
+{
+    unsigned char *o = malloc(n);
+    assert_non_null(o);
+    memcpy(o, img, 128);
+    size_t pos = 128, w = 128;
+    unsigned nsec = 0, kept = 0;
+    while (pos < n - 8) {
+        size_t len = (size_t)le64(img + pos + 8);
+        if (memcmp(img + pos, tag, 4) != 0) {
+            memcpy(o + w, img + pos, 16 + len);
+            w += 16 + len;
+            kept++;
+        }
+        nsec++;
+        pos += 16 + len;
+    }
+    assert_int_equal(pos, n - 8);
+    assert_int_equal(kept + 1, nsec); /* the section was there once */
+    put_le(o + 16, version, 4);
+    put_le(o + 32, w + 8, 8);
+    put_le(o + 120, kept, 4);
+    put_le(o + w, fnv1a(o, w), 8);
+    *out_n = w + 8;
+    return o;
+}
+
 /* ---- bit-for-bit restart --------------------------------------------------- */
 
 static void restart_case_inner(int scheme, int ndof, int dual_scheme)
@@ -392,9 +426,10 @@ static void test_refusals(void **state)
 
     /* newer version (little-endian 32 bit at byte 16) */
     memcpy(mod, img, n);
-    mod[16] = 2;
+    mod[16] = AEROSERV_CHECKPOINT_VERSION + 1;
     spit(bad, mod, n);
-    snprintf(msg, sizeof msg, "%s: format version 2 is newer than this library's (1)", bad);
+    snprintf(msg, sizeof msg, "%s: format version %d is newer than this library's (%d)", bad,
+             AEROSERV_CHECKPOINT_VERSION + 1, AEROSERV_CHECKPOINT_VERSION);
     assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
 
     /* truncated inside the header, then inside the data */
@@ -495,6 +530,94 @@ static void test_refusals(void **state)
     assert_int_equal(dir_remove(&dir), 6);
 }
 
+/* A version-1 file (no FLM2: no dual-time level two steps back) is still read; its next
+ * step starts the inner iterations from the linear extrapolation, so the continued run
+ * agrees with the uninterrupted one to the inner tolerance, not bit for bit. A version-2
+ * file without FLM2, and a version-1 file with it, are refused. */
+static void test_version1_file(void **state)
+{
+    (void)state;
+    tmpdir dir;
+    dir_make(&dir);
+    char path[128], v1[128], bad[128];
+    dir_file(&dir, "checkpoint.bin", path, sizeof path);
+    dir_file(&dir, "v1.bin", v1, sizeof v1);
+    dir_file(&dir, "bad.bin", bad, sizeof bad);
+    rig a;
+    rig_make_inner(&a, AEROSERV_COUPLED_DUAL, 2, 48, 1, 0, AEROSERV_STEADY_NEWTON);
+    kick(&a);
+    app_blob blob;
+    memset(&blob, 0, sizeof blob);
+    char err[AEROSERV_ERROR_TEXT_MAX], msg[AEROSERV_ERROR_TEXT_MAX];
+    for (int k = 1; k <= N_STEPS; k++) {
+        app_step(&a, &blob);
+        if (k == CKP_STEP) assert_int_equal(aeroserv_checkpoint_write(a.c, path, &blob, sizeof blob, err, sizeof err), AEROSERV_OK);
+    }
+    snapshot ref;
+    snap_take(&a, &ref);
+    assert_int_equal(aeroserv_coupled_get_unconverged(a.c), 0);
+    rig_free(&a);
+
+    size_t n, n1;
+    unsigned char *img = slurp(path, &n);
+    unsigned char *old = strip_section(img, n, "FLM2", 1, &n1);
+    spit(v1, old, n1);
+    aeroserv_checkpoint_info info;
+    memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    assert_int_equal(aeroserv_checkpoint_get_info(v1, &info, err, sizeof err), AEROSERV_OK);
+    assert_int_equal(info.version, 1);
+
+    rig b;
+    rig_make_inner(&b, AEROSERV_COUPLED_DUAL, 2, 48, 0, info.dt, AEROSERV_STEADY_NEWTON);
+    app_blob got;
+    aeroserv_status st = aeroserv_checkpoint_read(b.c, v1, &got, sizeof got, NULL, err, sizeof err);
+    if (st != AEROSERV_OK) print_error("%s\n", err);
+    assert_int_equal(st, AEROSERV_OK);
+    while (got.counter < N_STEPS) app_step(&b, &got);
+    snapshot again;
+    snap_take(&b, &again);
+    assert_int_equal(aeroserv_coupled_get_unconverged(b.c), 0);
+    double dmax = 0, wmax = 0;
+    for (size_t i = 0; i < 4 * b.nn; i++) {
+        if (fabs(again.w[i] - ref.w[i]) > dmax) dmax = fabs(again.w[i] - ref.w[i]);
+        if (fabs(ref.w[i]) > wmax) wmax = fabs(ref.w[i]);
+    }
+    print_message("version-1 file continued to step %d: alpha %.9g (uninterrupted %.9g), largest state difference "
+                  "%.3g of %.3g\n",
+                  N_STEPS, again.q[1], ref.q[1], dmax, wmax);
+    assert_true(dmax > 0);          /* not the same start: not bit for bit */
+    assert_true(dmax < 1e-5 * wmax); /* but the same steps to the inner tolerance */
+    assert_true(fabs(again.q[1] - ref.q[1]) < 1e-6 * (fabs(ref.q[1]) + 1e-3));
+    rig_free(&b);
+
+    /* version 2 without FLM2; version 1 with it */
+    rig c;
+    rig_make_inner(&c, AEROSERV_COUPLED_DUAL, 2, 48, 0, info.dt, AEROSERV_STEADY_NEWTON);
+    unsigned char *no2 = strip_section(img, n, "FLM2", 2, &n1);
+    spit(bad, no2, n1);
+    assert_int_equal(aeroserv_checkpoint_read(c.c, bad, &got, sizeof got, NULL, err, sizeof err), AEROSERV_ERR_PARSE);
+    snprintf(msg, sizeof msg, "%s: section 'FLM2' missing", bad);
+    assert_string_equal(err, msg);
+    unsigned char *with = malloc(n);
+    assert_non_null(with);
+    memcpy(with, img, n);
+    put_le(with + 16, 1, 4);
+    put_le(with + n - 8, fnv1a(with, n - 8), 8);
+    spit(bad, with, n);
+    assert_int_equal(aeroserv_checkpoint_read(c.c, bad, &got, sizeof got, NULL, err, sizeof err), AEROSERV_ERR_PARSE);
+    snprintf(msg, sizeof msg, "%s: section 'FLM2' in a format version 1 file (it came with version 2)", bad);
+    assert_string_equal(err, msg);
+    rig_free(&c);
+    free(with);
+    free(no2);
+    free(old);
+    free(img);
+    snap_free(&ref);
+    snap_free(&again);
+    assert_int_equal(dir_remove(&dir), 3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -504,6 +627,7 @@ int main(void)
         cmocka_unit_test(test_restart_dual_newton_2dof),
         cmocka_unit_test(test_restart_explicit_3dof),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_version1_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

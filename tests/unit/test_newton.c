@@ -239,6 +239,54 @@ static void dual_newton(void **state)
     aeroserv_mesh_destroy(m);
 }
 
+/* ---- the inner iterations start from the extrapolated state ---- */
+/* NACA 0012 at M 0.5 pitching 2 deg, 32 steps per period, 16 steps, each scheme started
+ * from w^n and from the extrapolation (docs/theory.md §7.4): the first step (no history)
+ * is the same bit for bit; the extrapolated start needs fewer iterations; at 10 orders
+ * both starts end on the same discrete solution. */
+static void extrapolated_start(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 10;
+    so.max_iter = 20000;
+    for (int scheme = 0; scheme < 2; scheme++) {
+        aeroserv_flow *f[2] = {make_flow(m, 0.5, 0.0), make_flow(m, 0.5, 0.0)};
+        for (int s = 0; s < 2; s++) assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
+        pitch p = {2.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
+        const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
+        int total[2] = {0, 0};
+        for (int n = 0; n < 16; n++) {
+            for (int s = 0; s < 2; s++) {
+                aeroserv_flow_dual_opts o;
+                aeroserv_flow_dual_opts_init(&o);
+                o.orders = 10;
+                o.max_inner = scheme ? 20000 : 60;
+                o.scheme = scheme ? AEROSERV_STEADY_LUSGS : AEROSERV_STEADY_NEWTON;
+                if (!scheme) o.cfl = 30;
+                o.start = s ? AEROSERV_DUAL_START_EXTRAPOLATED : AEROSERV_DUAL_START_PREVIOUS;
+                aeroserv_flow_dual_report r;
+                assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r), AEROSERV_OK);
+                assert_true(r.converged);
+                total[s] += r.inner;
+            }
+            if (n == 0)
+                for (int c = 0; c < 4; c++) assert_memory_equal(f[0]->w[c], f[1]->w[c], f[0]->nn * sizeof(double));
+        }
+        aeroserv_flow_loads a, b;
+        aeroserv_flow_get_loads(f[0], &a);
+        aeroserv_flow_get_loads(f[1], &b);
+        print_message("%s, 16 dual steps to 10 orders: from w^n %d iterations, extrapolated %d; Cl %.12f / %.12f\n",
+                      scheme ? "LU-SGS" : "Newton-Krylov", total[0], total[1], a.cl, b.cl);
+        assert_true(total[1] < total[0]);
+        assert_true(fabs(a.cl - b.cl) < 1e-8 && fabs(a.cm - b.cm) < 1e-8);
+        for (int s = 0; s < 2; s++) aeroserv_flow_destroy(f[s]);
+    }
+    aeroserv_mesh_destroy(m);
+}
+
 /* ---- a capped step ends on its iterate of least residual ---- */
 /* NACA 64A006 at M 0.8 turned 8 deg at once, one dual-time step of 0.3 to 12 orders,
  * capped at k = 1..20 Newton-Krylov iterations from the same start. The iterates are not
@@ -300,6 +348,9 @@ static void fallback_lusgs(void **state)
             o.max_inner = 2000;
             o.cfl = 30;
             o.scheme = s == 2 ? AEROSERV_STEADY_LUSGS : AEROSERV_STEADY_NEWTON;
+            /* the redone step starts from w^n: so do all three, to solve the same equations
+             * from the same start */
+            o.start = AEROSERV_DUAL_START_PREVIOUS;
             if (s == 0 && n == 1) f[0]->nk_fail_inject = 1;
             assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r[s][n]), AEROSERV_OK);
             assert_true(r[s][n].converged);
@@ -474,7 +525,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
         cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(transonic_held_switch),
-        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(capped_keeps_best), cmocka_unit_test(bad_options),
+        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(extrapolated_start), cmocka_unit_test(capped_keeps_best),
+        cmocka_unit_test(bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

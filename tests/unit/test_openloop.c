@@ -219,6 +219,7 @@ static void breakdown_params(const rig *r, aeroserv_openloop_params *p, char *er
     params(r, p, err, n);
     p->dual_scheme = AEROSERV_STEADY_LUSGS;
     p->dual_orders = 2;
+    p->dual_start = AEROSERV_DUAL_START_PREVIOUS; /* 0.2 started the inner iterations from w^n */
 }
 
 static void test_breakdown(void **state)
