@@ -114,8 +114,7 @@ static void unsteady_residual(aeroserv_flow *f, double *const wv[AEROSERV__NV], 
 void aeroserv__flow_eval(aeroserv_flow *f, double *const w[AEROSERV__NV], const aeroserv__flow_sys *sys)
 {
     aeroserv__flow_primitives(f, w);
-    aeroserv__flow_dissipation(f, w, sys->inv_tau);
-    aeroserv__flow_residual(f, w, sys->inv_tau);
+    aeroserv__flow_residual_jst(f, w, sys->inv_tau);
     if (sys->dt > 0) unsteady_residual(f, w, sys->dt, sys->ca, sys->cb, sys->cc, sys->grid_terms);
 }
 

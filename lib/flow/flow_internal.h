@@ -158,6 +158,9 @@ void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV],
 /* Convective residual minus dissipation into f->res (rate form); grid terms (area form)
  * into f->tmp when inv_tau > 0 (moving grid). */
 void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
+/* aeroserv__flow_dissipation and aeroserv__flow_residual in one pass over the edges (f->dis
+ * not written; f->dis[0] used as scratch). */
+void aeroserv__flow_residual_jst(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);
 /* Copy a state; RMS of the density residual f->res[0] / V. */
 void aeroserv__flow_copy_state(double *const dst[AEROSERV__NV], double *const src[AEROSERV__NV], size_t n);
 double aeroserv__flow_rms_density(const aeroserv_flow *f);

@@ -33,76 +33,106 @@ static inline void switch_edge(const double *p, int i, int j, double *num, doubl
     den[j] += sp;
 }
 
-/* JST: pressure switch, undivided Laplacians (energy as rho H), blended 2nd/4th
- * differences scaled by the edge spectral radius. Also the spectral-radius sums for the
- * local time step. Needs the primitives of w. */
-void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+/* The JST edge data shared by the passes below (pointers into the flow, w and scratch). */
+typedef struct jst_view {
+    const int *ed;
+    const double *p, *u, *v, *a, *nx, *ny, *se;
+    const double *w0, *w1, *w2, *w3, *h;
+    double *sn, *sd, *lam, *lame, *l0, *l1, *l2, *l3;
+    double k2, k4, sw, e4off, inv_tau;
+} jst_view;
+
+static jst_view jst_view_of(aeroserv_flow *f, double *const w[AEROSERV__NV], double *h, double inv_tau)
+{
+    jst_view j;
+    j.ed = f->edge;
+    j.p = f->p;
+    j.u = f->u;
+    j.v = f->v;
+    j.a = f->a;
+    j.nx = f->enx;
+    j.ny = f->eny;
+    j.se = f->se;
+    j.w0 = w[0];
+    j.w1 = w[1];
+    j.w2 = w[2];
+    j.w3 = w[3];
+    j.h = h;
+    j.sn = f->snum;
+    j.sd = f->sden;
+    j.lam = f->lam;
+    j.lame = f->lame;
+    j.l0 = f->lap[0];
+    j.l1 = f->lap[1];
+    j.l2 = f->lap[2];
+    j.l3 = f->lap[3];
+    j.k2 = f->k2;
+    j.k4 = f->k4;
+    j.sw = f->k2 > 0 ? f->jst_smooth : 0.0;
+    j.e4off = aeroserv__jst_e4_offset(j.k4, j.sw);
+    j.inv_tau = inv_tau;
+    return j;
+}
+
+/* First JST pass, inside a parallel region (orphaned work-sharing): rho H into h, the
+ * undivided Laplacians, the pressure switch (the state's, or the held one) into sn, lam
+ * cleared. */
+static void jst_laplacians(aeroserv_flow *f, const jst_view *j, double *h)
 {
     const size_t nn = f->nn;
-    const int *ed = f->edge;
-    const double *p = f->p, *u = f->u, *v = f->v, *a = f->a;
-    const double *nxv = f->enx, *nyv = f->eny, *se = f->se;
-    double *sn = f->snum, *sd = f->sden, *lam = f->lam;
-    double *l0 = f->lap[0], *l1 = f->lap[1], *l2 = f->lap[2], *l3 = f->lap[3];
-    const double *w0 = w[0], *w1 = w[1], *w2 = w[2], *w3 = w[3];
-    double *h = f->tmp[3]; /* rho H per node (scratch) */
-    const double k2 = f->k2, k4 = f->k4, sw = k2 > 0 ? f->jst_smooth : 0.0;
-    const double e4off = aeroserv__jst_e4_offset(k4, sw);
-    double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
-    double *lame = f->lame;
+    const int *ed = j->ed;
+    const double *p = j->p, *w0 = j->w0, *w1 = j->w1, *w2 = j->w2, *w3 = j->w3;
+    double *sn = j->sn, *sd = j->sd, *lam = j->lam, *l0 = j->l0, *l1 = j->l1, *l2 = j->l2, *l3 = j->l3;
     const double *nu_held = f->nu_held;
     const int hold = f->nu_hold;
     const aeroserv__sched *es = &f->esched;
-    const int nt = aeroserv__flow_threads(f);
-    (void)nt;
-    AEROSERV__OMP(omp parallel num_threads(nt))
-    {
-        AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) {
-            sn[i] = sd[i] = lam[i] = 0;
-            l0[i] = l1[i] = l2[i] = l3[i] = 0;
-            D0[i] = D1[i] = D2[i] = D3[i] = 0;
-            h[i] = w3[i] + p[i];
-        }
-        for (int ph = 0; ph < es->nphase; ph++) {
-            AEROSERV__PHASE_FOR(es, ph, r, k) {
-                int i = ed[2 * k], j = ed[2 * k + 1];
-                if (!hold) switch_edge(p, i, j, sn, sd); /* a held switch needs no sums */
-                double d0 = w0[j] - w0[i], d1 = w1[j] - w1[i], d2 = w2[j] - w2[i], d3 = h[j] - h[i];
-                l0[i] += d0; l0[j] -= d0;
-                l1[i] += d1; l1[j] -= d1;
-                l2[i] += d2; l2[j] -= d2;
-                l3[i] += d3; l3[j] -= d3;
-            }
-        }
-        AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) sn[i] = hold ? nu_held[i] : fabs(sn[i]) / sd[i];
-        for (int ph = 0; ph < es->nphase; ph++) {
-            AEROSERV__PHASE_FOR(es, ph, r, k) {
-                int i = ed[2 * k], j = ed[2 * k + 1];
-                double nx = nxv[k], ny = nyv[k];
-                double un = 0.5 * ((u[i] + u[j]) * nx + (v[i] + v[j]) * ny);
-                if (inv_tau > 0) un -= se[k] * inv_tau;
-                double lm = fabs(un) + 0.5 * (a[i] + a[j]) * sqrt(nx * nx + ny * ny);
-                lam[i] += lm;
-                lam[j] += lm;
-                lame[k] = lm;
-                double e2, e4;
-                aeroserv__jst_coeffs(k2, k4, sw, e4off, sn[i], sn[j], &e2, &e4);
-                e2 *= lm;
-                e4 *= lm;
-                double d0 = e2 * (w0[j] - w0[i]) - e4 * (l0[j] - l0[i]);
-                double d1 = e2 * (w1[j] - w1[i]) - e4 * (l1[j] - l1[i]);
-                double d2 = e2 * (w2[j] - w2[i]) - e4 * (l2[j] - l2[i]);
-                double d3 = e2 * (h[j] - h[i]) - e4 * (l3[j] - l3[i]);
-                D0[i] += d0; D0[j] -= d0;
-                D1[i] += d1; D1[j] -= d1;
-                D2[i] += d2; D2[j] -= d2;
-                D3[i] += d3; D3[j] -= d3;
-            }
+    AEROSERV__OMP(omp for schedule(static))
+    for (size_t i = 0; i < nn; i++) {
+        sn[i] = sd[i] = lam[i] = 0;
+        l0[i] = l1[i] = l2[i] = l3[i] = 0;
+        h[i] = w3[i] + p[i];
+    }
+    for (int ph = 0; ph < es->nphase; ph++) {
+        AEROSERV__PHASE_FOR(es, ph, r, k) {
+            int i = ed[2 * k], jj = ed[2 * k + 1];
+            if (!hold) switch_edge(p, i, jj, sn, sd); /* a held switch needs no sums */
+            double d0 = w0[jj] - w0[i], d1 = w1[jj] - w1[i], d2 = w2[jj] - w2[i], d3 = h[jj] - h[i];
+            l0[i] += d0; l0[jj] -= d0;
+            l1[i] += d1; l1[jj] -= d1;
+            l2[i] += d2; l2[jj] -= d2;
+            l3[i] += d3; l3[jj] -= d3;
         }
     }
-    /* boundary contributions to the spectral radii */
+    AEROSERV__OMP(omp for schedule(static))
+    for (size_t i = 0; i < nn; i++) sn[i] = hold ? nu_held[i] : fabs(sn[i]) / sd[i];
+}
+
+/* The JST dissipative flux d of edge k = (i, j) (blended 2nd/4th differences scaled by the
+ * edge spectral radius, stored in lame[k] and summed into lam). */
+static inline void jst_edge(const jst_view *j, size_t k, int i, int jj, double d[4])
+{
+    const double nx = j->nx[k], ny = j->ny[k];
+    double un = 0.5 * ((j->u[i] + j->u[jj]) * nx + (j->v[i] + j->v[jj]) * ny);
+    if (j->inv_tau > 0) un -= j->se[k] * j->inv_tau;
+    double lm = fabs(un) + 0.5 * (j->a[i] + j->a[jj]) * sqrt(nx * nx + ny * ny);
+    j->lam[i] += lm;
+    j->lam[jj] += lm;
+    j->lame[k] = lm;
+    double e2, e4;
+    aeroserv__jst_coeffs(j->k2, j->k4, j->sw, j->e4off, j->sn[i], j->sn[jj], &e2, &e4);
+    e2 *= lm;
+    e4 *= lm;
+    d[0] = e2 * (j->w0[jj] - j->w0[i]) - e4 * (j->l0[jj] - j->l0[i]);
+    d[1] = e2 * (j->w1[jj] - j->w1[i]) - e4 * (j->l1[jj] - j->l1[i]);
+    d[2] = e2 * (j->w2[jj] - j->w2[i]) - e4 * (j->l2[jj] - j->l2[i]);
+    d[3] = e2 * (j->h[jj] - j->h[i]) - e4 * (j->l3[jj] - j->l3[i]);
+}
+
+/* The boundary nodes' shares of the spectral-radius sums. */
+static void boundary_lambda(aeroserv_flow *f, double inv_tau)
+{
+    const double *u = f->u, *v = f->v, *a = f->a;
+    double *lam = f->lam;
     const aeroserv__bnodes *bl[2] = {&f->wall, &f->far};
     for (int s = 0; s < 2; s++) {
         const aeroserv__bnodes *b = bl[s];
@@ -114,6 +144,39 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
             lam[i] += fabs(un) + a[i] * sqrt(nx * nx + ny * ny);
         }
     }
+}
+
+/* JST: pressure switch, undivided Laplacians (energy as rho H), blended 2nd/4th
+ * differences scaled by the edge spectral radius. Also the spectral-radius sums for the
+ * local time step. Needs the primitives of w. */
+void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+{
+    const size_t nn = f->nn;
+    const int *ed = f->edge;
+    double *h = f->tmp[3]; /* rho H per node (scratch) */
+    const jst_view j = jst_view_of(f, w, h, inv_tau);
+    double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
+    const aeroserv__sched *es = &f->esched;
+    const int nt = aeroserv__flow_threads(f);
+    (void)nt;
+    AEROSERV__OMP(omp parallel num_threads(nt))
+    {
+        jst_laplacians(f, &j, h);
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) D0[i] = D1[i] = D2[i] = D3[i] = 0;
+        for (int ph = 0; ph < es->nphase; ph++) {
+            AEROSERV__PHASE_FOR(es, ph, r, k) {
+                int i = ed[2 * k], jj = ed[2 * k + 1];
+                double d[4];
+                jst_edge(&j, k, i, jj, d);
+                D0[i] += d[0]; D0[jj] -= d[0];
+                D1[i] += d[1]; D1[jj] -= d[1];
+                D2[i] += d[2]; D2[jj] -= d[2];
+                D3[i] += d[3]; D3[jj] -= d[3];
+            }
+        }
+    }
+    boundary_lambda(f, inv_tau);
 }
 
 void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
@@ -201,65 +264,45 @@ static void farfield_state(const aeroserv_flow *f, double rho_i, double u_i, dou
     *pb = pref * pow(ratio, 2.0 * g / g1);
 }
 
-void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+/* The central convective flux f of edge k = (i, j) and, on a moving grid (s = se_k / 2 != 0),
+ * its grid term g = s (w_i + w_j). */
+static inline void conv_edge(const double *u, const double *v, const double *p, const double *w0, const double *w1,
+                             const double *w2, const double *w3, int i, int j, double nx, double ny, double fl[4])
 {
-    const size_t nn = f->nn;
-    const int *ed = f->edge;
-    const double *u = f->u, *v = f->v, *p = f->p;
-    const double *w0 = w[0], *w1 = w[1], *w2 = w[2], *w3 = w[3];
-    const double *nxv = f->enx, *nyv = f->eny, *se = f->se;
+    double ui = u[i] * nx + v[i] * ny, uj = u[j] * nx + v[j] * ny;
+    double pi = p[i], pj = p[j];
+    fl[0] = 0.5 * (w0[i] * ui + w0[j] * uj);
+    fl[1] = 0.5 * (w1[i] * ui + w1[j] * uj + (pi + pj) * nx);
+    fl[2] = 0.5 * (w2[i] * ui + w2[j] * uj + (pi + pj) * ny);
+    fl[3] = 0.5 * ((w3[i] + pi) * ui + (w3[j] + pj) * uj);
+}
+
+/* Grid terms in area form, G = sum of w_face * swept area, into G0..G3 (edge k = (i, j)). */
+static inline void grid_edge(double *const G[4], double s, const double *w0, const double *w1, const double *w2,
+                             const double *w3, int i, int j)
+{
+    double g0 = s * (w0[i] + w0[j]), g1 = s * (w1[i] + w1[j]);
+    double g2 = s * (w2[i] + w2[j]), g3 = s * (w3[i] + w3[j]);
+    G[0][i] += g0; G[0][j] -= g0;
+    G[1][i] += g1; G[1][j] -= g1;
+    G[2][i] += g2; G[2][j] -= g2;
+    G[3][i] += g3; G[3][j] -= g3;
+}
+
+/* Wall (flow tangency through the flux; -p swept for the energy grid term) and far field
+ * (characteristic state, its flux and grid term) into R (and G when moving). */
+static void boundary_terms(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+{
+    const double *u = f->u, *v = f->v, *p = f->p, *w0 = w[0];
     double *R0 = f->res[0], *R1 = f->res[1], *R2 = f->res[2], *R3 = f->res[3];
-    const int moving = inv_tau > 0;
     double *G0 = f->tmp[0], *G1 = f->tmp[1], *G2 = f->tmp[2], *G3 = f->tmp[3];
-    const double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
-    const aeroserv__sched *es = &f->esched;
-    const int nt = aeroserv__flow_threads(f);
-    (void)nt;
-    AEROSERV__OMP(omp parallel num_threads(nt))
-    {
-        AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) {
-            R0[i] = -D0[i];
-            R1[i] = -D1[i];
-            R2[i] = -D2[i];
-            R3[i] = -D3[i];
-            if (moving) G0[i] = G1[i] = G2[i] = G3[i] = 0;
-        }
-        for (int ph = 0; ph < es->nphase; ph++) {
-            AEROSERV__PHASE_FOR(es, ph, r, k) {
-                int i = ed[2 * k], j = ed[2 * k + 1];
-                double nx = nxv[k], ny = nyv[k];
-                double ui = u[i] * nx + v[i] * ny, uj = u[j] * nx + v[j] * ny;
-                double pi = p[i], pj = p[j];
-                double f0 = 0.5 * (w0[i] * ui + w0[j] * uj);
-                double f1 = 0.5 * (w1[i] * ui + w1[j] * uj + (pi + pj) * nx);
-                double f2 = 0.5 * (w2[i] * ui + w2[j] * uj + (pi + pj) * ny);
-                double f3 = 0.5 * ((w3[i] + pi) * ui + (w3[j] + pj) * uj);
-                R0[i] += f0; R0[j] -= f0;
-                R1[i] += f1; R1[j] -= f1;
-                R2[i] += f2; R2[j] -= f2;
-                R3[i] += f3; R3[j] -= f3;
-                if (moving) {
-                    /* grid terms in area form, G = sum of w_face * swept area */
-                    double s = 0.5 * se[k];
-                    double g0 = s * (w0[i] + w0[j]), g1 = s * (w1[i] + w1[j]);
-                    double g2 = s * (w2[i] + w2[j]), g3 = s * (w3[i] + w3[j]);
-                    G0[i] += g0; G0[j] -= g0;
-                    G1[i] += g1; G1[j] -= g1;
-                    G2[i] += g2; G2[j] -= g2;
-                    G3[i] += g3; G3[j] -= g3;
-                }
-            }
-        }
-    }
-    /* wall: flow tangency through the flux (wall: -p swept for the energy grid term) */
+    const int moving = inv_tau > 0;
     for (size_t q = 0; q < f->wall.n; q++) {
         int i = f->wall.node[q];
         R1[i] += p[i] * f->wall.nx[q];
         R2[i] += p[i] * f->wall.ny[q];
         if (moving) G3[i] -= p[i] * f->wall.sw[q];
     }
-    /* far field: characteristic state, its flux (and grid term) */
     for (size_t q = 0; q < f->far.n; q++) {
         int i = f->far.node[q];
         double nx = f->far.nx[q], ny = f->far.ny[q];
@@ -281,6 +324,80 @@ void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], do
             G3[i] += eb * s;
         }
     }
+}
+
+/* The residual's pass over the edges: central fluxes (and grid terms), with the JST
+ * dissipation of f->dis (jv NULL: aeroserv__flow_dissipation ran before) or computed in the
+ * same pass (jv: its first pass, jst_laplacians, runs here first). Inlined into its two
+ * callers, each with its branch resolved. */
+static inline void residual_pass(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau, const jst_view *jv,
+                                 double *h)
+{
+    const size_t nn = f->nn;
+    const int *ed = f->edge;
+    const double *u = f->u, *v = f->v, *p = f->p;
+    const double *w0 = w[0], *w1 = w[1], *w2 = w[2], *w3 = w[3];
+    const double *nxv = f->enx, *nyv = f->eny, *se = f->se;
+    double *R0 = f->res[0], *R1 = f->res[1], *R2 = f->res[2], *R3 = f->res[3];
+    const int moving = inv_tau > 0;
+    double *const G[4] = {f->tmp[0], f->tmp[1], f->tmp[2], f->tmp[3]};
+    const double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
+    const aeroserv__sched *es = &f->esched;
+    const int nt = aeroserv__flow_threads(f);
+    (void)nt;
+    AEROSERV__OMP(omp parallel num_threads(nt))
+    {
+        if (jv) jst_laplacians(f, jv, h);
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) {
+            if (jv) {
+                R0[i] = R1[i] = R2[i] = R3[i] = 0;
+            } else {
+                R0[i] = -D0[i];
+                R1[i] = -D1[i];
+                R2[i] = -D2[i];
+                R3[i] = -D3[i];
+            }
+            if (moving) G[0][i] = G[1][i] = G[2][i] = G[3][i] = 0;
+        }
+        for (int ph = 0; ph < es->nphase; ph++) {
+            AEROSERV__PHASE_FOR(es, ph, r, k) {
+                int i = ed[2 * k], j = ed[2 * k + 1];
+                double fl[4];
+                conv_edge(u, v, p, w0, w1, w2, w3, i, j, nxv[k], nyv[k], fl);
+                if (jv) {
+                    double d[4];
+                    jst_edge(jv, k, i, j, d);
+                    fl[0] -= d[0];
+                    fl[1] -= d[1];
+                    fl[2] -= d[2];
+                    fl[3] -= d[3];
+                }
+                R0[i] += fl[0]; R0[j] -= fl[0];
+                R1[i] += fl[1]; R1[j] -= fl[1];
+                R2[i] += fl[2]; R2[j] -= fl[2];
+                R3[i] += fl[3]; R3[j] -= fl[3];
+                if (moving) grid_edge(G, 0.5 * se[k], w0, w1, w2, w3, i, j);
+            }
+        }
+    }
+    if (jv) boundary_lambda(f, inv_tau);
+    boundary_terms(f, w, inv_tau);
+}
+
+void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+{
+    residual_pass(f, w, inv_tau, NULL, NULL);
+}
+
+/* Dissipation and residual in one pass over the edges (what aeroserv__flow_dissipation then
+ * aeroserv__flow_residual give, up to the order of the sums; f->dis is not written, and rho H
+ * goes to f->dis[0] as scratch, since f->tmp holds the grid terms). */
+void aeroserv__flow_residual_jst(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
+{
+    double *h = f->dis[0];
+    const jst_view j = jst_view_of(f, w, h, inv_tau);
+    residual_pass(f, w, inv_tau, &j, h);
 }
 
 long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV])

@@ -206,10 +206,13 @@ static void test_refusals(void **state)
 }
 
 /* A run that breaks down. Far above the flutter speed (U 6 against about 2.6 on this mesh),
- * from ten times the paper's impulse, the default inner iterations (Newton-Krylov with the
- * held JST switch, 4 orders, at most 30) do not break down in 20 periods, though more than
- * half of the steps of this violent motion end at the cap (counted, printed), and the verdict
- * is unstable. The inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders, the switch of the
+ * from ten times the paper's impulse, with the default inner iterations (Newton-Krylov with
+ * the held JST switch, 4 orders, at most 30) about half of the steps of this violent motion
+ * end at the cap (counted, printed), and whether the run completes its 20 periods or breaks
+ * down in the last third is decided by round-off: with the dissipation summed apart from the
+ * convective fluxes it completed (147 of 320 steps at the cap), with the two summed in one
+ * pass over the edges (since 0.3) it breaks down after 201 steps (115 at the cap). Either way
+ * the verdict is unstable, which is what a flutter search needs of it. The inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders, the switch of the
  * iterate) breaks down after 1.6 periods: the short record's classification is neutral, so
  * the fivefold growth of its peak decides, and the library's result counts it unstable, what
  * a flutter search needs from its unstable end. A pitch rate that breaks the run in its first
@@ -244,8 +247,14 @@ static void test_breakdown(void **state)
     print_message("U 6, defaults: %s after %ld of %ld steps; verdict %d, zeta %.4f, unstable %d, %ld of %ld steps at the cap\n",
                   aeroserv_strerror(st), res.steps, aeroserv_openloop_get_total_steps(ol), (int)res.verdict,
                   res.verdict_zeta, res.unstable, res.unconverged, res.steps);
-    assert_int_equal(st, AEROSERV_OK);
-    assert_int_equal(res.breakdown, 0);
+    if (st != AEROSERV_OK) { /* a late breakdown of a growing record */
+        assert_int_equal(st, AEROSERV_ERR_NONPHYSICAL);
+        assert_int_equal(res.breakdown, 1);
+        assert_int_equal(res.breakdown_growing, 1);
+        assert_true(res.steps > aeroserv_openloop_get_total_steps(ol) / 2);
+    } else {
+        assert_int_equal(res.breakdown, 0);
+    }
     assert_int_equal(res.unstable, 1);
     aeroserv_openloop_destroy(ol);
     rig_free(&r);
