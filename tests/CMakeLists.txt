@@ -84,12 +84,13 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   # LU-SGS to 2 orders gave 1.7498, bracket 1.7297 to 1.7700; before capped steps kept
   # their best iterate, 1.7505, bracket 1.7304 to 1.7705, and 1.7504, bracket 1.7304 to
   # 1.7704, with the best iterate and before the extrapolated start, 1.7505, bracket 1.7304
-  # to 1.7705, before the dissipation and the fluxes were summed in one pass: the violent U 3
-  # run has steps at the cap, which round-off moves, and the search's next speeds follow its
-  # damping)
+  # to 1.7705, before the dissipation and the fluxes were summed in one pass, 1.7506, bracket
+  # 1.7304 to 1.7707, before the extrapolation had to lower the largest residual too: the
+  # violent U 3 run has steps at the cap, which round-off and the start move, and the
+  # search's next speeds follow its damping)
   add_test(NAME example.flutter_boundary COMMAND example_flutter_boundary 0.8 0.05 3)
   set_tests_properties(example.flutter_boundary PROPERTIES LABELS example
-    PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7506 \\(bracket 1.7304 to 1.7707, 6 runs\\)")
+    PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7503 \\(bracket 1.7304 to 1.7701, 6 runs\\)")
   # the closed-loop run of the library from a C program: 90 samples of 4 steps reach a
   # verdict 18 samples after the disturbance, every step counted
   add_test(NAME example.closed_loop COMMAND example_closed_loop 90 4)

@@ -238,8 +238,8 @@ enum aeroserv_dual_start {
     AEROSERV_DUAL_START_PREVIOUS = 0,
     /** From w^n extrapolated to t_{n+1}: quadratically through w^n, w^{n-1}, w^{n-2} where the
      *  last two steps had this step's size, linearly through w^n, w^{n-1} where only the last
-     *  one had, w^n otherwise, and w^n again where the extrapolation's residual is not below
-     *  that of w^n. The orders of convergence are still counted from the residual of w^n, so
+     *  one had, w^n otherwise, and w^n again where the extrapolation's density residual is
+     *  not below that of w^n in RMS and in its largest value (a moving shock). The orders of convergence are still counted from the residual of w^n, so
      *  the tolerance means what it meant; the converged step differs by less than it. With
      *  the LU-SGS and Newton-Krylov schemes (RK5 starts from w^n). */
     AEROSERV_DUAL_START_EXTRAPOLATED = 1

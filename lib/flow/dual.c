@@ -46,6 +46,18 @@ static int extrapolate(aeroserv_flow *f, double dt)
     return 1;
 }
 
+/* The largest |R_rho| / V over the nodes (the max norm of what aeroserv__flow_rms_density
+ * measures). */
+static double max_density_residual(const aeroserv_flow *f)
+{
+    double m = 0;
+    for (size_t i = 0; i < f->nn; i++) {
+        const double q = fabs(f->res[0][i]) / f->vol[i];
+        if (q > m) m = q;
+    }
+    return m;
+}
+
 /* Put the grid of t_{n+1} from the motion callback (stage) in place: swept areas S(n->n+1)
  * from the step's start, the dual areas V^{n+1}, the normals of the new grid, the BDF2
  * grid fluxes. AEROSERV_OK, the callback's failure, or BAD_MESH (a folded dual cell). */
@@ -213,12 +225,15 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
 retry:;
     double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl, res_best = 0;
     int nk_bad = 0, predicted = 0;
+    double max0 = 0;
     if (fresh && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
         /* the residual of w^n stays the reference of the orders; the iterations start from
-         * the extrapolation where its residual is below it (docs/theory.md §7.4) */
+         * the extrapolation where both its RMS and its largest density residual are below
+         * those of w^n (docs/theory.md §7.4) */
         aeroserv__flow_eval(f, f->w, &sys);
         const double rn = aeroserv__flow_rms_density(f);
         res0 = rn > 0 ? rn : 1e-300;
+        max0 = max_density_residual(f);
         predicted = extrapolate(f, dt);
     }
     fresh = 0;
@@ -226,7 +241,8 @@ retry:;
         if (o.scheme != AEROSERV_STEADY_RK5) {
             aeroserv__flow_eval(f, f->w, &sys);
             double res = aeroserv__flow_rms_density(f);
-            if (it == 1 && predicted && !(res < res0)) { /* no better than w^n: start there */
+            if (it == 1 && predicted && !(res < res0 && max_density_residual(f) < max0)) {
+                /* no better than w^n: start there */
                 aeroserv__flow_copy_state(f->w, f->w0, nn);
                 aeroserv__flow_eval(f, f->w, &sys);
                 res = res0;

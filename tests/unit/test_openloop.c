@@ -211,8 +211,9 @@ static void test_refusals(void **state)
  * end at the cap (counted, printed), and whether the run completes its 20 periods or breaks
  * down in the last third is decided by round-off: with the dissipation summed apart from the
  * convective fluxes it completed (147 of 320 steps at the cap), with the two summed in one
- * pass over the edges (since 0.3) it breaks down after 201 steps (115 at the cap). Either way
- * the verdict is unstable, which is what a flutter search needs of it. The inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders, the switch of the
+ * pass over the edges it broke down after 201 steps (115 at the cap), with the start's
+ * largest-residual test (docs/theory.md §7.4) it completes (122 at the cap). Either way the
+ * verdict is unstable, which is what a flutter search needs of it. The inner scheme of 0.1-0.2 (20 LU-SGS sweeps to 2 orders, the switch of the
  * iterate) breaks down after 1.6 periods: the short record's classification is neutral, so
  * the fivefold growth of its peak decides, and the library's result counts it unstable, what
  * a flutter search needs from its unstable end. A pitch rate that breaks the run in its first
