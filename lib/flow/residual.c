@@ -37,48 +37,27 @@ static inline void switch_edge(const double *p, int i, int j, double *num, doubl
 typedef struct jst_view {
     const int *ed;
     const double *p, *u, *v, *a, *nx, *ny, *se;
-    const double *w0, *w1, *w2, *w3, *h;
-    double *sn, *sd, *lam, *lame, *l0, *l1, *l2, *l3;
+    const double *w0, *w1, *w2, *w3;
+    double *h, *sn, *sd, *lam, *lame, *l0, *l1, *l2, *l3; /* h: rho H, written by jst_laplacians */
     double k2, k4, sw, e4off, inv_tau;
 } jst_view;
 
 static jst_view jst_view_of(aeroserv_flow *f, double *const w[AEROSERV__NV], double *h, double inv_tau)
 {
-    jst_view j;
-    j.ed = f->edge;
-    j.p = f->p;
-    j.u = f->u;
-    j.v = f->v;
-    j.a = f->a;
-    j.nx = f->enx;
-    j.ny = f->eny;
-    j.se = f->se;
-    j.w0 = w[0];
-    j.w1 = w[1];
-    j.w2 = w[2];
-    j.w3 = w[3];
-    j.h = h;
-    j.sn = f->snum;
-    j.sd = f->sden;
-    j.lam = f->lam;
-    j.lame = f->lame;
-    j.l0 = f->lap[0];
-    j.l1 = f->lap[1];
-    j.l2 = f->lap[2];
-    j.l3 = f->lap[3];
-    j.k2 = f->k2;
-    j.k4 = f->k4;
-    j.sw = f->k2 > 0 ? f->jst_smooth : 0.0;
-    j.e4off = aeroserv__jst_e4_offset(j.k4, j.sw);
-    j.inv_tau = inv_tau;
-    return j;
+    const double sw = f->k2 > 0 ? f->jst_smooth : 0.0;
+    return (jst_view){.ed = f->edge, .p = f->p, .u = f->u, .v = f->v, .a = f->a, .nx = f->enx, .ny = f->eny,
+                      .se = f->se, .w0 = w[0], .w1 = w[1], .w2 = w[2], .w3 = w[3], .h = h, .sn = f->snum,
+                      .sd = f->sden, .lam = f->lam, .lame = f->lame, .l0 = f->lap[0], .l1 = f->lap[1],
+                      .l2 = f->lap[2], .l3 = f->lap[3], .k2 = f->k2, .k4 = f->k4, .sw = sw,
+                      .e4off = aeroserv__jst_e4_offset(f->k4, sw), .inv_tau = inv_tau};
 }
 
 /* First JST pass, inside a parallel region (orphaned work-sharing): rho H into h, the
  * undivided Laplacians, the pressure switch (the state's, or the held one) into sn, lam
  * cleared. */
-static void jst_laplacians(aeroserv_flow *f, const jst_view *j, double *h)
+static void jst_laplacians(aeroserv_flow *f, const jst_view *j)
 {
+    double *h = j->h;
     const size_t nn = f->nn;
     const int *ed = j->ed;
     const double *p = j->p, *w0 = j->w0, *w1 = j->w1, *w2 = j->w2, *w3 = j->w3;
@@ -153,15 +132,14 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
 {
     const size_t nn = f->nn;
     const int *ed = f->edge;
-    double *h = f->tmp[3]; /* rho H per node (scratch) */
-    const jst_view j = jst_view_of(f, w, h, inv_tau);
+    const jst_view j = jst_view_of(f, w, f->tmp[3], inv_tau); /* rho H into tmp[3] (scratch) */
     double *D0 = f->dis[0], *D1 = f->dis[1], *D2 = f->dis[2], *D3 = f->dis[3];
     const aeroserv__sched *es = &f->esched;
     const int nt = aeroserv__flow_threads(f);
     (void)nt;
     AEROSERV__OMP(omp parallel num_threads(nt))
     {
-        jst_laplacians(f, &j, h);
+        jst_laplacians(f, &j);
         AEROSERV__OMP(omp for schedule(static))
         for (size_t i = 0; i < nn; i++) D0[i] = D1[i] = D2[i] = D3[i] = 0;
         for (int ph = 0; ph < es->nphase; ph++) {
@@ -328,10 +306,10 @@ static void boundary_terms(aeroserv_flow *f, double *const w[AEROSERV__NV], doub
 
 /* The residual's pass over the edges: central fluxes (and grid terms), with the JST
  * dissipation of f->dis (jv NULL: aeroserv__flow_dissipation ran before) or computed in the
- * same pass (jv: its first pass, jst_laplacians, runs here first). Inlined into its two
- * callers, each with its branch resolved. */
-static inline void residual_pass(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau, const jst_view *jv,
-                                 double *h)
+ * same pass (jv: its first pass, jst_laplacians, runs here first). One function for both
+ * callers; the fused caller measured 249 us per evaluation on the 4 096-node mesh against
+ * 240 us for a hand-specialised copy (bench/README.md), kept single for the one source. */
+static inline void residual_pass(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau, const jst_view *jv)
 {
     const size_t nn = f->nn;
     const int *ed = f->edge;
@@ -347,7 +325,7 @@ static inline void residual_pass(aeroserv_flow *f, double *const w[AEROSERV__NV]
     (void)nt;
     AEROSERV__OMP(omp parallel num_threads(nt))
     {
-        if (jv) jst_laplacians(f, jv, h);
+        if (jv) jst_laplacians(f, jv);
         AEROSERV__OMP(omp for schedule(static))
         for (size_t i = 0; i < nn; i++) {
             if (jv) {
@@ -387,7 +365,7 @@ static inline void residual_pass(aeroserv_flow *f, double *const w[AEROSERV__NV]
 
 void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
 {
-    residual_pass(f, w, inv_tau, NULL, NULL);
+    residual_pass(f, w, inv_tau, NULL);
 }
 
 /* Dissipation and residual in one pass over the edges (what aeroserv__flow_dissipation then
@@ -395,9 +373,8 @@ void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], do
  * goes to f->dis[0] as scratch, since f->tmp holds the grid terms). */
 void aeroserv__flow_residual_jst(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau)
 {
-    double *h = f->dis[0];
-    const jst_view j = jst_view_of(f, w, h, inv_tau);
-    residual_pass(f, w, inv_tau, &j, h);
+    const jst_view j = jst_view_of(f, w, f->dis[0], inv_tau);
+    residual_pass(f, w, inv_tau, &j);
 }
 
 long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV])

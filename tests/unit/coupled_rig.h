@@ -145,8 +145,10 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     if (p->dual_max_inner > 0) cp.dual_max_inner = p->dual_max_inner;
     if (p->dual_orders > 0) cp.dual_orders = p->dual_orders;
     if (p->dual_scheme) cp.dual_scheme = p->dual_scheme;
-    if (p->inner_0_2) cp.dual_scheme = AEROSERV_STEADY_LUSGS;
-    if (p->inner_0_2) cp.dual_start = AEROSERV_DUAL_START_PREVIOUS;
+    if (p->inner_0_2) {
+        cp.dual_scheme = AEROSERV_STEADY_LUSGS;
+        cp.dual_start = AEROSERV_DUAL_START_PREVIOUS;
+    }
     if (p->dual_passes > 0) cp.dual_passes = p->dual_passes;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }
