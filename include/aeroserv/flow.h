@@ -134,6 +134,15 @@ typedef struct aeroserv_flow_steady_opts {
     int mg_levels;           /**< LU-SGS: coarse levels of agglomeration multigrid, 0..8 (default 0: single
                                   grid); fewer when the mesh runs out of nodes (docs/theory.md §7.2) @since 0.3 */
     int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
+    /** LU-SGS: once the residual has fallen this many orders, go on with Newton-Krylov
+     *  (its pseudo-time CFL number newton_cfl_start times the residual's fall since then);
+     *  where Newton-Krylov does not reach the orders asked within newton_max_iter
+     *  iterations, or fails, LU-SGS goes on from its iterate of least residual
+     *  (docs/theory.md §7.5). 0 (default): LU-SGS to the end. @since 0.3 */
+    double newton_after;
+    double newton_cfl_start; /**< pseudo-time CFL number of the first Newton-Krylov iteration after
+                                  LU-SGS (default 100) @since 0.3 */
+    int newton_max_iter;     /**< Newton-Krylov iterations after LU-SGS, at most (default 50) @since 0.3 */
 } aeroserv_flow_steady_opts;
 
 /** @brief Steady iteration schemes. */

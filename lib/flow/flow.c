@@ -27,6 +27,11 @@ void aeroserv_flow_params_init(aeroserv_flow_params *p)
     p->jst_switch = AEROSERV_JST_SWITCH_HELD; /* the default since 0.3 (docs/theory.md 7.3) */
 }
 
+/* The Newton-Krylov finish of a steady LU-SGS solve is given up where a window of this many
+ * iterations lowered the least residual by less than this factor (docs/theory.md §7.5). */
+#define AEROSERV__NK_FINISH_WINDOW 5
+#define AEROSERV__NK_FINISH_GAIN 0.316227766016838 /* half an order */
+
 void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
 {
     if (!o) return;
@@ -47,6 +52,9 @@ void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
     o->omega = 1.0;
     o->mg_levels = 0;
     o->mg_cycle = 1;
+    o->newton_after = 0.0;
+    o->newton_cfl_start = 100.0;
+    o->newton_max_iter = 50;
 }
 
 void aeroserv_flow_destroy(aeroserv_flow *f)
@@ -439,9 +447,20 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
     aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};
     int hist_iter = 0;
-    const int newton = o.scheme == AEROSERV_STEADY_NEWTON;
+    int newton = o.scheme == AEROSERV_STEADY_NEWTON;
     const int implicit = o.scheme == AEROSERV_STEADY_LUSGS || newton;
-    if (newton && !(o.krylov_max >= 1 && o.krylov_max <= 200 && o.krylov_tol > 0 && o.krylov_tol < 1 &&
+    /* LU-SGS, then Newton-Krylov (docs/theory.md §7.5) */
+    const int finish = o.scheme == AEROSERV_STEADY_LUSGS && o.newton_after > 0;
+    if (!(isfinite(o.newton_after) && o.newton_after >= 0 && o.newton_after < 20))
+        return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "newton_after",
+                                    "steady: newton_after = %g: out of range [0, 20)", o.newton_after);
+    if (finish && !(o.newton_cfl_start > 0 && o.newton_cfl_start <= o.newton_cfl_max && o.newton_max_iter >= 1))
+        return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
+                                    o.newton_max_iter < 1 ? "newton_max_iter" : "newton_cfl_start",
+                                    "steady: LU-SGS then Newton-Krylov needs 0 < newton_cfl_start <= newton_cfl_max "
+                                    "and newton_max_iter >= 1 (got %g, %g, %d)",
+                                    o.newton_cfl_start, o.newton_cfl_max, o.newton_max_iter);
+    if ((newton || finish) && !(o.krylov_max >= 1 && o.krylov_max <= 200 && o.krylov_tol > 0 && o.krylov_tol < 1 &&
                     o.newton_cfl_max >= o.cfl_start))
         return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               !(o.krylov_max >= 1 && o.krylov_max <= 200) ? "krylov_max"
@@ -474,6 +493,10 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     }
     double cfl = o.cfl_start, nk_fac = 1.0;
     int retries = 0;
+    /* the Newton-Krylov finish: its start (iteration, residual), its best residual, and
+     * the LU-SGS CFL number to go on with if it is given up */
+    int nk_from = 0, nk_done = 0, nk_mark = 0;
+    double nk_res0 = 0, nk_best = 0, nk_mark_res = 0, cfl_lusgs = 0;
     const aeroserv__flow_sys steady_sys = {0, 0, 0, 0, 0, 0.0};
     for (int it = 1; it <= o.max_iter; it++) {
         aeroserv__flow_copy_state(f->w0, f->w, f->nn);
@@ -483,13 +506,53 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
             if (it == 1) r.residual0 = res > 0 ? res : 1e-300;
             double applied = 1.0;
             r.residual = res;
+            if (finish && !newton && !nk_done && res > 0 && log10(r.residual0 / res) >= o.newton_after) {
+                newton = 1; /* LU-SGS has done its share: Newton-Krylov from here */
+                nk_from = nk_mark = it;
+                nk_res0 = nk_best = nk_mark_res = res;
+                cfl_lusgs = cfl;
+                nk_fac = 1.0;
+                aeroserv_status ks = aeroserv__flow_nk_keep(f, o.krylov_max);
+                if (ks != AEROSERV_OK) return ks;
+            } else if (finish && newton && res < nk_best) {
+                nk_best = res;
+                aeroserv__flow_nk_keep(f, o.krylov_max); /* allocated at the switch */
+            }
+            int stalled = 0;
+            if (finish && newton && it - nk_mark >= AEROSERV__NK_FINISH_WINDOW) {
+                /* a window of iterations that gained less than half an order (an iteration
+                 * costs some 7 multigrid cycles, which gain about 0.2 orders) */
+                stalled = !(nk_best < AEROSERV__NK_FINISH_GAIN * nk_mark_res);
+                nk_mark = it;
+                nk_mark_res = nk_best;
+            }
+            if (finish && newton && (stalled || it - nk_from >= o.newton_max_iter || !(res < 1e3 * nk_res0))) {
+                /* not converging: LU-SGS goes on from the iterate of least residual */
+                aeroserv__flow_nk_restore(f);
+                aeroserv__flow_eval(f, f->w, &steady_sys);
+                res = r.residual = aeroserv__flow_rms_density(f);
+                aeroserv__flow_copy_state(f->w0, f->w, f->nn);
+                newton = 0;
+                nk_done = 1;
+                cfl = cfl_lusgs;
+            }
             if (newton) {
                 /* switched evolution relaxation: the CFL number grows as the residual falls */
                 const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
                 aeroserv__nk_stats ns;
-                cfl = nk_fac * o.cfl_start * r.residual0 / (res > 0 ? res : 1e-300);
+                cfl = finish ? nk_fac * o.newton_cfl_start * nk_res0 / (res > 0 ? res : 1e-300)
+                             : nk_fac * o.cfl_start * r.residual0 / (res > 0 ? res : 1e-300);
                 if (cfl > o.newton_cfl_max) cfl = o.newton_cfl_max;
                 aeroserv_status ks = aeroserv__flow_nk_iterate(f, &steady_sys, cfl, &nko, &ns);
+                if (ks == AEROSERV_ERR_NOT_CONVERGED && finish) {
+                    /* a singular ILU pivot: LU-SGS goes on from the iterate of least residual */
+                    aeroserv__flow_nk_restore(f);
+                    newton = 0;
+                    nk_done = 1;
+                    cfl = cfl_lusgs;
+                    it--;
+                    continue;
+                }
                 if (ks != AEROSERV_OK) {
                     if (rep) *rep = r;
                     return ks;

@@ -334,18 +334,36 @@ static long ilu0(aeroserv__nk *k)
     return -1;
 }
 
+/* t -= sum of the blocks q0 .. q1 - 1 of a row times x at their columns. The row's sum is
+ * kept in locals: through x the block products would be serialised by possible aliasing
+ * (ilu_solve 10-15 % faster, bench/README.md). */
+static inline void row_sub(const aeroserv__nk *k, int q0, int q1, const double *x, double t[4])
+{
+    double t0 = t[0], t1 = t[1], t2 = t[2], t3 = t[3];
+    for (int q = q0; q < q1; q++) {
+        const double *A = k->a + (size_t)q * BS, *xc = x + NB * (size_t)k->col[q];
+        const double x0 = xc[0], x1 = xc[1], x2 = xc[2], x3 = xc[3];
+        t0 -= A[0] * x0 + A[1] * x1 + A[2] * x2 + A[3] * x3;
+        t1 -= A[4] * x0 + A[5] * x1 + A[6] * x2 + A[7] * x3;
+        t2 -= A[8] * x0 + A[9] * x1 + A[10] * x2 + A[11] * x3;
+        t3 -= A[12] * x0 + A[13] * x1 + A[14] * x2 + A[15] * x3;
+    }
+    t[0] = t0;
+    t[1] = t1;
+    t[2] = t2;
+    t[3] = t3;
+}
+
 /* x = (LU)^-1 b (x may be b). */
 static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
 {
     const size_t nn = k->nn;
     if (x != b) memcpy(x, b, NB * nn * sizeof(double));
-    for (size_t i = 0; i < nn; i++)
-        for (int q = k->rs[i]; q < k->diag[i]; q++) bmv_sub(k->a + (size_t)q * BS, x + NB * (size_t)k->col[q], x + NB * i);
+    for (size_t i = 0; i < nn; i++) row_sub(k, k->rs[i], k->diag[i], x, x + NB * i);
     for (size_t i = nn; i-- > 0;) {
         double t[4];
         memcpy(t, x + NB * i, sizeof t);
-        for (int q = k->diag[i] + 1; q < k->rs[i + 1]; q++)
-            bmv_sub(k->a + (size_t)q * BS, x + NB * (size_t)k->col[q], t);
+        row_sub(k, k->diag[i] + 1, k->rs[i + 1], x, t);
         const double *D = k->dinv + i * BS;
         for (int r = 0; r < 4; r++) x[NB * i + r] = D[4 * r] * t[0] + D[4 * r + 1] * t[1] + D[4 * r + 2] * t[2] + D[4 * r + 3] * t[3];
     }

@@ -339,6 +339,7 @@ aeroserv_status aeroserv_case_get_steady_opts(const aeroserv_case *c, aeroserv_f
     o->cfl_growth = R(c, "steady", "cfl_growth");
     o->omega = R(c, "steady", "omega");
     o->mg_levels = (int)I(c, "steady", "multigrid");
+    o->newton_after = R(c, "steady", "newton_after");
     return AEROSERV_OK;
 }
 

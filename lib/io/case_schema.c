@@ -86,6 +86,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     REAL("steady", "cfl_growth", "1.1", I, 1, 10, I, "", "LU-SGS: CFL factor per iteration"),
     REAL("steady", "omega", "1", I, 1, 4, I, "", "LU-SGS: relaxation factor of the implicit spectral radius"),
     INT("steady", "multigrid", "0", I, 0, 8, I, "", "LU-SGS: coarse levels of agglomeration multigrid (V cycles, docs/theory.md §7.2); 0 = single grid"),
+    REAL("steady", "newton_after", "0", I, 0, 20, X, "", "LU-SGS: after this many orders of residual drop go on with Newton-Krylov, back to LU-SGS where it stalls (docs/theory.md §7.5); 0 = LU-SGS to the end"),
     REAL("steady", "irs_eps", "0", I, 0, 10, I, "", "RK5: implicit residual smoothing coefficient; 0 = off"),
     REAL("steady", "load_tol", "0", I, 0, 1, I, "", "also stop when Cl, Cd and Cm changed less than this over 200 iterations; 0 = off"),
     INT("steady", "progress_every", "50", I, 1, 1000000, I, "", "iterations between progress updates and rows of steady_history.csv"),

@@ -135,23 +135,31 @@ static void jacobian_moving(void **state)
     check_jacobian(1);
 }
 
-/* A steady solve from the freestream by one scheme (max_iter 0: the default): its status,
- * report, loads and GMRES iterations. */
+/* A steady solve from the freestream with options o: its status, report, loads and GMRES
+ * iterations. */
+static aeroserv_status solve_with(const aeroserv_mesh *m, double mach, double alpha, double w,
+                                  const aeroserv_flow_steady_opts *o, aeroserv_flow_steady_report *r,
+                                  aeroserv_flow_loads *L, long *krylov)
+{
+    aeroserv_flow *f = make_flow_w(m, mach, alpha, w);
+    aeroserv_status st = aeroserv_flow_solve_steady(f, o, r);
+    aeroserv_flow_get_loads(f, L);
+    if (krylov) *krylov = aeroserv_flow_get_krylov_total(f);
+    aeroserv_flow_destroy(f);
+    return st;
+}
+
+/* The same by one scheme (max_iter 0: the default). */
 static aeroserv_status solve_steady(const aeroserv_mesh *m, double mach, double alpha, double w, int scheme,
                                     double orders, int max_iter, aeroserv_flow_steady_report *r,
                                     aeroserv_flow_loads *L, long *krylov)
 {
-    aeroserv_flow *f = make_flow_w(m, mach, alpha, w);
     aeroserv_flow_steady_opts o;
     aeroserv_flow_steady_opts_init(&o);
     o.scheme = scheme;
     o.orders = orders;
     if (max_iter > 0) o.max_iter = max_iter;
-    aeroserv_status st = aeroserv_flow_solve_steady(f, &o, r);
-    aeroserv_flow_get_loads(f, L);
-    if (krylov) *krylov = aeroserv_flow_get_krylov_total(f);
-    aeroserv_flow_destroy(f);
-    return st;
+    return solve_with(m, mach, alpha, w, &o, r, L, krylov);
 }
 
 /* ---- steady convergence: subsonic lifting flow on a coarse mesh ---- */
@@ -168,6 +176,48 @@ static void steady_newton(void **state)
                   rn.iterations, kry, rl.iterations, a.cl, b.cl);
     assert_true(rn.converged && rn.orders >= 10);
     assert_true(fabs(a.cl - b.cl) < 1e-7 && fabs(a.cm - b.cm) < 1e-7 && fabs(a.cd - b.cd) < 1e-7);
+    aeroserv_mesh_destroy(m);
+}
+
+/* A steady LU-SGS solve (multigrid levels mg) finished by Newton-Krylov after `after` orders,
+ * at most nk_max Newton-Krylov iterations. */
+static aeroserv_status solve_finish(const aeroserv_mesh *m, double mach, double alpha, int mg, double after, int nk_max,
+                                    aeroserv_flow_steady_report *r, aeroserv_flow_loads *L, long *krylov)
+{
+    aeroserv_flow_steady_opts o;
+    aeroserv_flow_steady_opts_init(&o);
+    o.mg_levels = mg;
+    o.newton_after = after;
+    if (nk_max > 0) o.newton_max_iter = nk_max;
+    return solve_with(m, mach, alpha, 0.0, &o, r, L, krylov);
+}
+
+/* ---- steady: LU-SGS (single grid and multigrid) finished by Newton-Krylov ---- */
+static void steady_newton_finish(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
+    aeroserv_flow_steady_report rl, rf, rm, rg;
+    aeroserv_flow_loads a, b, c, d;
+    long k0 = 0, kf = 0, km = 0, kg = 0;
+    assert_int_equal(solve_finish(m, 0.5, 2.0, 0, 0.0, 0, &rl, &a, &k0), AEROSERV_OK);
+    assert_int_equal(solve_finish(m, 0.5, 2.0, 0, 3.0, 0, &rf, &b, &kf), AEROSERV_OK);
+    assert_int_equal(solve_finish(m, 0.5, 2.0, 2, 3.0, 0, &rm, &c, &km), AEROSERV_OK);
+    /* Newton-Krylov given up after one iteration: LU-SGS goes on and converges */
+    assert_int_equal(solve_finish(m, 0.5, 2.0, 0, 3.0, 1, &rg, &d, &kg), AEROSERV_OK);
+    print_message("steady M 0.5 alpha 2, 10 orders: LU-SGS %d iterations; then Newton-Krylov after 3 orders %d "
+                  "(%ld GMRES), with multigrid %d (%ld GMRES); Newton-Krylov given up after one: %d (%ld GMRES); Cl "
+                  "%.9f / %.9f / %.9f / %.9f\n",
+                  rl.iterations, rf.iterations, kf, rm.iterations, km, rg.iterations, kg, a.cl, b.cl, c.cl, d.cl);
+    assert_int_equal(k0, 0);
+    assert_true(rf.converged && rf.orders >= 10 && rm.converged && rm.orders >= 10 && rg.converged);
+    assert_true(kf > 0 && km > 0 && kg > 0);
+    /* Newton-Krylov converges the rest in far fewer iterations than LU-SGS */
+    assert_true(rf.iterations < rl.iterations / 2 && rm.iterations < rl.iterations / 2);
+    assert_true(rg.iterations > rf.iterations);
+    const aeroserv_flow_loads *all[3] = {&b, &c, &d};
+    for (int q = 0; q < 3; q++)
+        assert_true(fabs(all[q]->cl - a.cl) < 1e-7 && fabs(all[q]->cd - a.cd) < 1e-7 && fabs(all[q]->cm - a.cm) < 1e-7);
     aeroserv_mesh_destroy(m);
 }
 
@@ -504,6 +554,14 @@ static void bad_options(void **state)
     so.newton_cfl_max = 1;
     assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_ERR_OUT_OF_RANGE);
     assert_non_null(strstr(aeroserv_flow_last_error(f), "newton_cfl_max"));
+    aeroserv_flow_steady_opts_init(&so);
+    so.newton_after = -1;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_flow_last_error(f), "newton_after = -1"));
+    so.newton_after = 4;
+    so.newton_max_iter = 0;
+    assert_int_equal(aeroserv_flow_solve_steady(f, &so, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_non_null(strstr(aeroserv_flow_last_error(f), "newton_max_iter"));
     aeroserv_flow_destroy(f);
     /* an unknown jst_switch is refused at create, naming the member */
     aeroserv_flow_params fp;
@@ -526,7 +584,7 @@ int main(void)
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
         cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(transonic_held_switch),
         cmocka_unit_test(fallback_lusgs), cmocka_unit_test(extrapolated_start), cmocka_unit_test(capped_keeps_best),
-        cmocka_unit_test(bad_options),
+        cmocka_unit_test(bad_options),    cmocka_unit_test(steady_newton_finish),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
