@@ -167,16 +167,24 @@ static void flux_jacobian(double g1, double r, double mx, double my, double e, d
     J[15] = (1.0 + g1) * un - vgn;
 }
 
+/* The preconditioner's dissipation over the direct-neighbour part of the JST flux
+ * derivative. 1.5 compensates what the first-order matrix leaves out (the fourth
+ * difference's second neighbours, the spectral radius's derivative): bench/openloop, 15
+ * periods, 28.8 -> 11.2 GMRES iterations per step and 23.5 -> 11.9 s (docs/theory.md §7.1;
+ * 1.25-2 on either term within 10 % of that, 0.5-0.75 twice as many). */
+#define AEROSERV__NK_PC_DISSIPATION 1.5
+
 /* Dissipation coefficient of edge e in the first-order linearisation: the direct-neighbour
  * part of the JST flux derivative, (e2 + e4 (n + 1)) lambda_e with n the larger neighbour
- * count of the two nodes (the 4th difference's coupling to second neighbours dropped). */
+ * count of the two nodes (the 4th difference's coupling to second neighbours dropped),
+ * times AEROSERV__NK_PC_DISSIPATION. */
 static double edge_dissipation(const aeroserv_flow *f, size_t e)
 {
     int i = f->edge[2 * e], j = f->edge[2 * e + 1];
     double e2, e4; /* the exact switches, also for a smoothed residual */
     aeroserv__jst_coeffs(f->k2, f->k4, 0.0, 0.0, f->snum[i], f->snum[j], &e2, &e4);
     int n = f->nnb[i] > f->nnb[j] ? f->nnb[i] : f->nnb[j];
-    return (e2 + e4 * (double)(n + 1)) * f->lame[e];
+    return AEROSERV__NK_PC_DISSIPATION * (e2 + e4 * (double)(n + 1)) * f->lame[e];
 }
 
 /* Spectral radius of far-field half-face q at the state wl (for the Rusanov far field). */

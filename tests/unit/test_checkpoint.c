@@ -33,7 +33,8 @@ typedef struct app_blob {
 /* A coarse NACA 0012 system at M 0.5. dt <= 0: explicit dt from the stable step of the
  * (steady) flow, dual dt from period / 40. steady = 0 leaves the flow at free stream (the
  * restart side: everything is overwritten by the checkpoint, which this checks too). */
-static void rig_make_inner(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme)
+static void rig_make_orders(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme,
+                            double dual_orders)
 {
     rig_spec p;
     rig_spec_init(&p);
@@ -47,7 +48,14 @@ static void rig_make_inner(rig *r, int scheme, int ndof, int n_surface, int stea
     p.steps_per_period = scheme == AEROSERV_COUPLED_DUAL ? 40 : 0;
     p.dual_max_inner = 20;
     p.dual_scheme = dual_scheme;
+    if (dual_orders > 0) p.dual_orders = dual_orders;
     rig_make_spec(r, &p);
+}
+
+/* The same at the default inner tolerance. */
+static void rig_make_inner(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme)
+{
+    rig_make_orders(r, scheme, ndof, n_surface, steady, dt, dual_scheme, 0.0);
 }
 
 static void rig_make(rig *r, int scheme, int ndof, int n_surface, int steady, double dt)
@@ -544,7 +552,8 @@ static void test_version1_file(void **state)
     dir_file(&dir, "v1.bin", v1, sizeof v1);
     dir_file(&dir, "bad.bin", bad, sizeof bad);
     rig a;
-    rig_make_inner(&a, AEROSERV_COUPLED_DUAL, 2, 48, 1, 0, AEROSERV_STEADY_NEWTON);
+    /* 8 orders: the two starts' steps agree far below the bounds asserted */
+    rig_make_orders(&a, AEROSERV_COUPLED_DUAL, 2, 48, 1, 0, AEROSERV_STEADY_NEWTON, 8.0);
     kick(&a);
     app_blob blob;
     memset(&blob, 0, sizeof blob);
@@ -569,7 +578,7 @@ static void test_version1_file(void **state)
     assert_int_equal(info.version, 1);
 
     rig b;
-    rig_make_inner(&b, AEROSERV_COUPLED_DUAL, 2, 48, 0, info.dt, AEROSERV_STEADY_NEWTON);
+    rig_make_orders(&b, AEROSERV_COUPLED_DUAL, 2, 48, 0, info.dt, AEROSERV_STEADY_NEWTON, 8.0);
     app_blob got;
     aeroserv_status st = aeroserv_checkpoint_read(b.c, v1, &got, sizeof got, NULL, err, sizeof err);
     if (st != AEROSERV_OK) print_error("%s\n", err);

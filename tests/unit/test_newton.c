@@ -394,7 +394,7 @@ static void fallback_lusgs(void **state)
         for (int s = 0; s < 3; s++) {
             aeroserv_flow_dual_opts o;
             aeroserv_flow_dual_opts_init(&o);
-            o.orders = 4;
+            o.orders = 6; /* well below the differences asserted at the end */
             o.max_inner = 2000;
             o.cfl = 30;
             o.scheme = s == 2 ? AEROSERV_STEADY_LUSGS : AEROSERV_STEADY_NEWTON;
@@ -416,7 +416,7 @@ static void fallback_lusgs(void **state)
                   "alone from the same state would need about %d)\n",
                   r[1][1].inner, r[0][1].inner, r[2][1].inner);
     assert_true(r[0][1].inner > r[1][1].inner);
-    /* all three solved the same equations to 4 orders */
+    /* all three solved the same equations to 6 orders */
     aeroserv_flow_loads a, b, c;
     aeroserv_flow_get_loads(f[0], &a);
     aeroserv_flow_get_loads(f[1], &b);
