@@ -136,8 +136,9 @@ typedef struct aeroserv_flow_steady_opts {
     int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
     /** LU-SGS: once the residual has fallen this many orders, go on with Newton-Krylov
      *  (its pseudo-time CFL number newton_cfl_start times the residual's fall since then);
-     *  where Newton-Krylov does not reach the orders asked within newton_max_iter
-     *  iterations, or fails, LU-SGS goes on from its iterate of least residual
+     *  where Newton-Krylov stalls (5 iterations gaining less than half an order), does not
+     *  reach the orders asked within newton_max_iter iterations, or fails, LU-SGS goes on
+     *  from its iterate of least residual
      *  (docs/theory.md §7.5). 0 (default): LU-SGS to the end. @since 0.3 */
     double newton_after;
     double newton_cfl_start; /**< pseudo-time CFL number of the first Newton-Krylov iteration after

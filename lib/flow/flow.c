@@ -32,6 +32,16 @@ void aeroserv_flow_params_init(aeroserv_flow_params *p)
 #define AEROSERV__NK_FINISH_WINDOW 5
 #define AEROSERV__NK_FINISH_GAIN 0.316227766016838 /* half an order */
 
+/* The Newton-Krylov finish given up: back to its iterate of least residual, LU-SGS from
+ * there at the CFL number it had. */
+static void finish_to_lusgs(aeroserv_flow *f, int *newton, int *nk_done, double *cfl, double cfl_lusgs)
+{
+    aeroserv__flow_nk_restore(f);
+    *newton = 0;
+    *nk_done = 1;
+    *cfl = cfl_lusgs;
+}
+
 void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
 {
     if (!o) return;
@@ -528,13 +538,10 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
             }
             if (finish && newton && (stalled || it - nk_from >= o.newton_max_iter || !(res < 1e3 * nk_res0))) {
                 /* not converging: LU-SGS goes on from the iterate of least residual */
-                aeroserv__flow_nk_restore(f);
+                finish_to_lusgs(f, &newton, &nk_done, &cfl, cfl_lusgs);
                 aeroserv__flow_eval(f, f->w, &steady_sys);
                 res = r.residual = aeroserv__flow_rms_density(f);
                 aeroserv__flow_copy_state(f->w0, f->w, f->nn);
-                newton = 0;
-                nk_done = 1;
-                cfl = cfl_lusgs;
             }
             if (newton) {
                 /* switched evolution relaxation: the CFL number grows as the residual falls */
@@ -546,10 +553,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
                 aeroserv_status ks = aeroserv__flow_nk_iterate(f, &steady_sys, cfl, &nko, &ns);
                 if (ks == AEROSERV_ERR_NOT_CONVERGED && finish) {
                     /* a singular ILU pivot: LU-SGS goes on from the iterate of least residual */
-                    aeroserv__flow_nk_restore(f);
-                    newton = 0;
-                    nk_done = 1;
-                    cfl = cfl_lusgs;
+                    finish_to_lusgs(f, &newton, &nk_done, &cfl, cfl_lusgs);
                     it--;
                     continue;
                 }

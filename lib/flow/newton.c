@@ -170,8 +170,9 @@ static void flux_jacobian(double g1, double r, double mx, double my, double e, d
 /* The preconditioner's dissipation over the direct-neighbour part of the JST flux
  * derivative. 1.5 compensates what the first-order matrix leaves out (the fourth
  * difference's second neighbours, the spectral radius's derivative): bench/openloop, 15
- * periods, 28.8 -> 11.2 GMRES iterations per step and 23.5 -> 11.9 s (docs/theory.md §7.1;
- * 1.25-2 on either term within 10 % of that, 0.5-0.75 twice as many). */
+ * periods, 28.8 -> 11.2 GMRES iterations per step and 23.8-24.8 -> 12.3-13.7 s (docs/theory.md
+ * §7.1, with the scan of a factor on each term: 2 on e2 gives 11.1, factors below 1 twice
+ * as many or more). */
 #define AEROSERV__NK_PC_DISSIPATION 1.5
 
 /* Dissipation coefficient of edge e in the first-order linearisation: the direct-neighbour
