@@ -9,6 +9,10 @@ foreach(_src ${_bench_sources})
   target_compile_definitions(bench_${_name} PRIVATE _POSIX_C_SOURCE=200809L)
   target_link_libraries(bench_${_name} PRIVATE aeroserv_static m)
 endforeach()
+# bench/roundoff_floor reads the round-off scale of lib/flow (an internal function)
+if(TARGET bench_roundoff_floor)
+  target_include_directories(bench_roundoff_floor PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+endif()
 
 # bench/closedloop times the library calls made inside the adaptive loop and the coupled
 # system by wrapping them at link time (GNU ld --wrap; the static library's calls between

@@ -144,6 +144,12 @@ typedef struct aeroserv_flow_steady_opts {
     double newton_cfl_start; /**< pseudo-time CFL number of the first Newton-Krylov iteration after
                                   LU-SGS (default 100) @since 0.3 */
     int newton_max_iter;     /**< Newton-Krylov iterations after LU-SGS, at most (default 50) @since 0.3 */
+    /** The round-off floor: also stop, converged, when the density residual (RMS of R_rho/V)
+     *  is at most floor * DBL_EPSILON * S, S the round-off scale of the starting state (as
+     *  aeroserv_flow_dual_opts.floor, without the time terms; docs/theory.md §7.6). Without
+     *  it a solve started from a converged state (orders counted from its small residual)
+     *  runs to max_iter. 0 = off, >= 0 (default 1). @since 0.3 */
+    double floor;
 } aeroserv_flow_steady_opts;
 
 /** @brief Steady iteration schemes. */
@@ -280,6 +286,16 @@ typedef struct aeroserv_flow_dual_opts {
     int mg_cycle;            /**< LU-SGS multigrid: 1 V cycle (default), 2 W cycle @since 0.3 */
     int start;               /**< where the inner iterations start: enum aeroserv_dual_start (default
                                   AEROSERV_DUAL_START_EXTRAPOLATED) @since 0.3 */
+    /** The round-off floor: the inner iterations have also converged when the unsteady
+     *  density residual (RMS of R_rho/V) is at most floor * DBL_EPSILON * S, with S the
+     *  RMS over the nodes of the sum of the magnitudes of the terms that make up R_rho/V
+     *  (mass fluxes through the node's faces over V, and the BDF terms of rho over dt).
+     *  No iteration gets the residual below 0.06-0.15 DBL_EPSILON S (measured on four
+     *  meshes, seven flows and time steps, docs/theory.md §7.6): without the floor a step that starts
+     *  within the orders asked of that level (a flow at rest, a converged steady state)
+     *  cannot converge and stops at max_inner. 0 = off (orders alone), >= 0 (default 1).
+     *  Such a step is reported converged, with the orders it reached. @since 0.3 */
+    double floor;
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */

@@ -3,6 +3,7 @@
  * (3 S(n->n+1) - S(n-1->n)) / (2 dt) of the swept areas, whose sums are exactly the
  * BDF2 derivative of the dual areas V^{n+1} = V^n + sum S(n->n+1): the discrete geometric
  * conservation law holds for the implicit scheme too. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -24,6 +25,7 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->mg_levels = 0;
     o->mg_cycle = 1;
     o->start = AEROSERV_DUAL_START_EXTRAPOLATED;
+    o->floor = 1.0;
 }
 
 /* The start of a step's inner iterations (docs/theory.md §7.4): w^n extrapolated to t_{n+1}
@@ -147,12 +149,13 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         (o.scheme != AEROSERV_STEADY_LUSGS && o.scheme != AEROSERV_STEADY_RK5 && o.scheme != AEROSERV_STEADY_NEWTON) ||
         o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1) || o.passes < 1 ||
         o.passes > 8 || o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2 ||
-        (o.start != AEROSERV_DUAL_START_PREVIOUS && o.start != AEROSERV_DUAL_START_EXTRAPOLATED))
+        (o.start != AEROSERV_DUAL_START_PREVIOUS && o.start != AEROSERV_DUAL_START_EXTRAPOLATED) ||
+        !(o.floor >= 0 && isfinite(o.floor)))
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
-                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d, start %d)",
+                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d, start %d, floor %g)",
                               o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes,
-                              o.mg_levels, o.mg_cycle, o.start);
+                              o.mg_levels, o.mg_cycle, o.start, o.floor);
     if (o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5) {
         aeroserv_status ms = aeroserv__flow_mg_build(f, o.mg_levels);
         if (ms != AEROSERV_OK) return ms;
@@ -188,6 +191,9 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
                                    f->jst_switch == AEROSERV_JST_SWITCH_HELD);
         f->nu_hold = 1;
     }
+    /* the round-off floor of the residual (docs/theory.md §7.6): below it no iteration gets */
+    const double res_floor =
+        o.floor > 0 ? o.floor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, (ca + cb + cc) / dt) : 0.0;
     /* If the previous step moved the grid but this one does not, the BDF2 grid term of the
      * previous interval is still owed: treat it as moving with zero new swept areas. */
     int grid_terms = moving;
@@ -251,7 +257,7 @@ retry:;
             if (it == 1 && !predicted) res0 = res > 0 ? res : 1e-300;
             r.inner = it;
             r.orders = res > 0 ? log10(res0 / res) : 20.0;
-            if ((it > 1 || predicted) && r.orders >= o.orders) {
+            if (((it > 1 || predicted) && r.orders >= o.orders) || res <= res_floor) {
                 r.converged = 1;
                 r.inner = it - 1;
                 break;
@@ -296,6 +302,7 @@ retry:;
         } else {
             /* RK5 in pseudo time, the physical time term treated point-implicitly */
             aeroserv__flow_copy_state(f->dw, f->w, nn); /* dw (unused by RK): w at the start of the inner step */
+            int rk_done = 0;
             for (int k = 0; k < 5; k++) {
                 aeroserv__flow_primitives(f, f->w);
                 if (k < 2) aeroserv__flow_dissipation(f, f->w, inv_tau);
@@ -308,8 +315,9 @@ retry:;
                     if (it == 1) res0 = res > 0 ? res : 1e-300;
                     r.inner = it;
                     r.orders = res > 0 ? log10(res0 / res) : 20.0;
+                    rk_done = (it > 1 && r.orders >= o.orders) || res <= res_floor;
                 }
-                if (k == 0 && it > 1 && r.orders >= o.orders) break;
+                if (rk_done) break;
                 for (int q = 0; q < AEROSERV__NV; q++) {
                     double *w = f->w[q];
                     const double *ws = f->dw[q], *R = f->res[q];
@@ -319,7 +327,7 @@ retry:;
                     }
                 }
             }
-            if (it > 1 && r.orders >= o.orders) {
+            if (rk_done) {
                 r.converged = 1;
                 r.inner = it - 1;
                 aeroserv__flow_copy_state(f->w, f->dw, nn);

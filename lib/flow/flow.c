@@ -1,4 +1,5 @@
 /* Flow solver handle: creation, steady solve, time-accurate step, loads, fields. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +66,7 @@ void aeroserv_flow_steady_opts_init(aeroserv_flow_steady_opts *o)
     o->newton_after = 0.0;
     o->newton_cfl_start = 100.0;
     o->newton_max_iter = 50;
+    o->floor = 1.0;
 }
 
 void aeroserv_flow_destroy(aeroserv_flow *f)
@@ -450,9 +452,14 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     if (!(o.orders > 0 && o.orders < 20))
         return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "orders", "steady: orders = %g: out of range (0, 20)",
                                     o.orders);
+    if (!(o.floor >= 0 && isfinite(o.floor)))
+        return aeroserv__fail_field(&f->err, AEROSERV_ERR_OUT_OF_RANGE, "floor", "steady: floor = %g: must be >= 0",
+                                    o.floor);
     if (o.progress_every < 1) o.progress_every = 50;
     if (o.load_window < 2) o.load_window = 2;
     if (f->moving) static_metrics(f);
+    /* the round-off floor of the residual (docs/theory.md §7.6) */
+    const double res_floor = o.floor > 0 ? o.floor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, 0.0) : 0.0;
     aeroserv_flow_steady_report r = {0, 0, 0, 0, 0};
     aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
     aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};
@@ -611,7 +618,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
         }
         r.iterations = it;
         r.orders = r.residual > 0 ? log10(r.residual0 / r.residual) : 20.0;
-        int done = r.orders >= o.orders;
+        int done = r.orders >= o.orders || r.residual <= res_floor;
         aeroserv_flow_loads L;
         int need_loads = o.load_tol > 0 || (o.progress && it % o.progress_every == 0);
         if (need_loads) aeroserv_flow_get_loads(f, &L);

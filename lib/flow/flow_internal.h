@@ -166,6 +166,12 @@ void aeroserv__flow_copy_state(double *const dst[AEROSERV__NV], double *const sr
 double aeroserv__flow_rms_density(const aeroserv_flow *f);
 /* Check the state: 0 if physical, else the first bad node. */
 long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__NV]);
+/* The round-off scale S of the density residual of w on the current grid: the RMS over the
+ * nodes of (sum over the node's edges of |m_ij| |n_ij| + wall/far-field face terms) / V_i +
+ * bdf rho_i, with m_ij the mean momentum of the edge and bdf the sum of the magnitudes of the
+ * BDF coefficients over dt (0 for a steady residual). Serial, in node order (the same bits for
+ * any thread count); scratch in f->tmp[0]. docs/theory.md §7.6. */
+double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV__NV], double bdf);
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *const w[AEROSERV__NV]);
 
 /* partition.c: the partition (sets edge, cell_edge to the schedule's order), threads to

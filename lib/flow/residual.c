@@ -393,6 +393,35 @@ long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__N
     return first < nn ? first : -1;
 }
 
+double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV__NV], double bdf)
+{
+    const size_t nn = f->nn;
+    const double *r = w[0], *mx = w[1], *my = w[2];
+    double *s = f->tmp[0];
+    for (size_t i = 0; i < nn; i++) s[i] = 0;
+    for (size_t k = 0; k < f->ne; k++) {
+        const int i = f->edge[2 * k], j = f->edge[2 * k + 1];
+        const double nx = f->enx[k], ny = f->eny[k];
+        const double m = 0.5 * (sqrt(mx[i] * mx[i] + my[i] * my[i]) + sqrt(mx[j] * mx[j] + my[j] * my[j]));
+        const double t = m * sqrt(nx * nx + ny * ny);
+        s[i] += t;
+        s[j] += t;
+    }
+    const aeroserv__bnodes *bl[2] = {&f->wall, &f->far};
+    for (int b = 0; b < 2; b++)
+        for (size_t q = 0; q < bl[b]->n; q++) {
+            const int i = bl[b]->node[q];
+            const double nx = bl[b]->nx[q], ny = bl[b]->ny[q];
+            s[i] += sqrt(mx[i] * mx[i] + my[i] * my[i]) * sqrt(nx * nx + ny * ny);
+        }
+    double sum = 0;
+    for (size_t i = 0; i < nn; i++) {
+        const double q = s[i] / f->vol[i] + bdf * fabs(r[i]);
+        sum += q * q;
+    }
+    return sqrt(sum / (double)nn);
+}
+
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long i, double *const w[AEROSERV__NV])
 {
     double r = w[0][i], mx = w[1][i], my = w[2][i], e = w[3][i];

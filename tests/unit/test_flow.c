@@ -6,6 +6,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -449,6 +450,7 @@ static void test_dual_freestream_moving(void **state)
     aeroserv_flow_dual_opts o;
     aeroserv_flow_dual_opts_init(&o);
     o.max_inner = 5;
+    o.floor = 0; /* iterate on the round-off residual (with the floor no iteration would run) */
     aeroserv_flow_dual_report r;
     for (int s = 0; s < 200; s++) {
         assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &o, &r), AEROSERV_OK);
@@ -461,6 +463,89 @@ static void test_dual_freestream_moving(void **state)
     assert_true(drho < 1e-12);
     assert_true(du < 1e-12);
     aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+/* The round-off floor of the dual-time inner iterations (aeroserv_flow_dual_opts.floor,
+ * docs/theory.md §7.6): a flow at rest, its steady residual 12 orders down, cannot lose 4
+ * more orders (the residual's round-off stops it at 0.04-0.15 DBL_EPSILON S); without the
+ * floor every step stops at the cap, with it every step converges in a few iterations, and
+ * the two states agree to round-off. */
+static void test_dual_roundoff_floor(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    aeroserv_flow *a = make_flow(m, 0.5, 2.0, 0), *b = make_flow(m, 0.5, 2.0, 0);
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 12;
+    so.mg_levels = 3;
+    aeroserv_flow_steady_report sr;
+    assert_int_equal(aeroserv_flow_solve_steady(a, &so, &sr), AEROSERV_OK);
+    assert_true(sr.converged);
+    const size_t nn = m->nn;
+    double *q[4];
+    for (int c = 0; c < 4; c++) q[c] = malloc(nn * sizeof(double));
+    assert_int_equal(aeroserv_flow_get_state(a, q[0], q[1], q[2], q[3], nn), AEROSERV_OK);
+    assert_int_equal(aeroserv_flow_set_state(b, q[0], q[1], q[2], q[3], nn), AEROSERV_OK);
+    /* a second steady solve of the converged state: 12 more orders are below round-off */
+    so.scheme = AEROSERV_STEADY_NEWTON;
+    so.mg_levels = 0;
+    so.max_iter = 200;
+    assert_true(so.floor == 1.0);
+    assert_int_equal(aeroserv_flow_solve_steady(b, &so, &sr), AEROSERV_OK);
+    print_message("a converged steady state solved again: %d Newton-Krylov iterations to the floor (%.2f orders)\n",
+                  sr.iterations, sr.orders);
+    assert_true(sr.converged);
+    assert_true(sr.iterations < 50); /* 18 on 2026-12-25: the CFL ramp from cfl_start */
+    so.floor = 0;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &so, &sr), AEROSERV_ERR_NOT_CONVERGED);
+    assert_int_equal(sr.iterations, 200);
+    so.floor = -1;
+    assert_int_equal(aeroserv_flow_solve_steady(b, &so, &sr), AEROSERV_ERR_OUT_OF_RANGE);
+    assert_int_equal(aeroserv_flow_set_state(b, q[0], q[1], q[2], q[3], nn), AEROSERV_OK);
+    assert_int_equal(aeroserv_flow_set_state(a, q[0], q[1], q[2], q[3], nn), AEROSERV_OK);
+    aeroserv_flow_dual_opts oa, ob;
+    aeroserv_flow_dual_opts_init(&oa);
+    assert_true(oa.floor == 1.0);
+    oa.scheme = AEROSERV_STEADY_NEWTON;
+    oa.orders = 4;
+    oa.max_inner = 30;
+    ob = oa;
+    ob.floor = 0; /* the orders alone */
+    const double dt = 0.2;
+    for (int s = 0; s < 5; s++) {
+        double res0;
+        assert_int_equal(aeroserv_flow_get_residual(b, &res0), AEROSERV_OK);
+        aeroserv_flow_dual_report ra, rb;
+        assert_int_equal(aeroserv_flow_step_dual(a, dt, NULL, NULL, &oa, &ra), AEROSERV_OK);
+        assert_int_equal(aeroserv_flow_step_dual(b, dt, NULL, NULL, &ob, &rb), AEROSERV_OK);
+        const double S = aeroserv__flow_roundoff_scale(b, b->w, (s == 0 ? 2.0 : 4.0) / dt);
+        const double best = res0 / pow(10.0, rb.orders); /* the least residual b reached */
+        print_message("step %d: residual of w^n %.3g; with the floor %d iterations, %.2f orders, converged %d; "
+                      "without: %d iterations, %.2f orders (%.3g = %.3f eps S), converged %d\n",
+                      s, res0, ra.inner, ra.orders, ra.converged, rb.inner, rb.orders, best,
+                      best / (DBL_EPSILON * S), rb.converged);
+        assert_true(ra.converged);
+        assert_true(ra.inner <= 4);
+        assert_false(rb.converged);
+        assert_int_equal(rb.inner, 30);
+        /* the floor (1 eps S) lies above what the iterations reach, and within an order of it */
+        assert_true(best < DBL_EPSILON * S);
+        assert_true(best > 0.01 * DBL_EPSILON * S);
+    }
+    double d = 0;
+    for (int c = 0; c < 4; c++)
+        for (size_t i = 0; i < nn; i++) d = fmax(d, fabs(a->w[c][i] - b->w[c][i]));
+    print_message("after 5 steps the states differ by %.3g at most\n", d);
+    assert_true(d < 1e-12);
+    ob.floor = -1;
+    assert_int_equal(aeroserv_flow_step_dual(b, dt, NULL, NULL, &ob, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    ob.floor = NAN;
+    assert_int_equal(aeroserv_flow_step_dual(b, dt, NULL, NULL, &ob, NULL), AEROSERV_ERR_OUT_OF_RANGE);
+    for (int c = 0; c < 4; c++) free(q[c]);
+    aeroserv_flow_destroy(a);
+    aeroserv_flow_destroy(b);
     aeroserv_mesh_destroy(m);
 }
 
@@ -519,6 +604,7 @@ static void test_multigrid(void **state)
     d.max_inner = 5;
     d.mg_levels = 3;
     d.mg_cycle = 2;
+    d.floor = 0; /* iterate on the round-off residual (with the floor no iteration would run) */
     aeroserv_flow_dual_report r;
     for (int s = 0; s < 100; s++) assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &d, &r), AEROSERV_OK);
     double drho, du;
@@ -795,6 +881,7 @@ int main(void)
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_unmapped_and_wallless_meshes),
         cmocka_unit_test(test_threads_bit_identical),
+        cmocka_unit_test(test_dual_roundoff_floor),
         cmocka_unit_test(test_vtu_series),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
