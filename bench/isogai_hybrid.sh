@@ -2,10 +2,12 @@
 # Dual-time inner iterations on a read hybrid mesh: Isogai's case A (cases/isogai_case_a.ini,
 # M 0.85, U 4) on SU2's 6 532-node NACA 64A010 mesh (data/meshes/, triangles and
 # quadrilaterals, far field at 200 chords), one pitch period of 64 steps from the steady
-# flow, at three inner settings: the defaults (LU-SGS, at most 50 iterations, 2 orders),
-# LU-SGS to 4 orders (at most 1 000) and Newton-Krylov to 4 orders (at most 100). Prints per
-# setting the inner iterations per step, the steps that stopped at the cap, seconds per step
-# and the pitch at the end (how far the under-converged answer is). Issue 12 item 5.
+# flow, at three inner settings: the defaults of 0.3 (Newton-Krylov with the held switch, 4
+# orders, at most 30), LU-SGS to 2 orders at most 50 iterations (the inner defaults of 0.2,
+# here with the held switch and extrapolated start of 0.3), and LU-SGS to 4 orders (at most
+# 1 000). Prints per setting the inner iterations per step, the steps that stopped at the cap,
+# seconds per step and the pitch at the end (how far the under-converged answer is). Issue 12
+# item 5.
 #   bench/isogai_hybrid.sh [BUILD_DIR]     (default ../build-release, built when missing)
 # Environment: OMP_NUM_THREADS (default 1), OUT (default a new temporary directory).
 set -eu
@@ -22,15 +24,19 @@ out=${OUT:-$(mktemp -d)}
 mkdir -p "$out"
 mesh=$root/data/meshes/mesh_NACA64A010_hybrid_inv.su2
 printf "%-34s %14s %12s %10s %12s %s\n" "inner setting" "inner/step" "at the cap" "s/step" "alpha end" "(deg)"
-for v in "defaults:lusgs:2:50" "lusgs_4:lusgs:4:1000" "newton_4:newton:4:100"; do
+for v in "defaults:newton:4:30" "lusgs_2:lusgs:2:50" "lusgs_4:lusgs:4:1000"; do
   IFS=: read -r tag scheme orders cap <<EOV
 $v
 EOV
   d=$out/$tag
+  # the 0.3 defaults are the case's own (no inner setting overridden)
+  if [ "$tag" = defaults ]; then inner=""; else
+    inner="--set openloop.dual_scheme=$scheme --set openloop.dual_orders=$orders --set openloop.dual_max_inner=$cap"
+  fi
+  # shellcheck disable=SC2086
   "$exe" openloop "$root/cases/isogai_case_a.ini" --quiet --no-png --output "$d" \
     --set mesh.source=file --set mesh.file="$mesh" --set openloop.periods=1 \
-    --set openloop.dual_scheme="$scheme" --set openloop.dual_orders="$orders" \
-    --set openloop.dual_max_inner="$cap" --set output.vtu=false > "$d.log" 2>&1 || { cat "$d.log"; exit 1; }
+    $inner --set output.vtu=false > "$d.log" 2>&1 || { cat "$d.log"; exit 1; }
   awk -v tag="$tag ($scheme, $orders orders, cap $cap)" '
     /^  scheme / { for (i = 1; i <= NF; i++) { if ($i == "inner") inner = $(i - 1); if ($i == "of" && $(i + 2) == "steps") { cap = $(i - 1) "/" $(i + 1) } } }
     /^  time step / { for (i = 1; i <= NF; i++) if ($i == "steps") steps = $(i - 1) }
