@@ -191,7 +191,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
                                    f->jst_switch == AEROSERV_JST_SWITCH_HELD);
         f->nu_hold = 1;
     }
-    /* the round-off floor of the residual (docs/theory.md §7.6): below it no iteration gets */
+    /* the round-off floor of the residual (docs/theory.md §7.6): no iteration gets below it */
     const double res_floor =
         o.floor > 0 ? o.floor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, (ca + cb + cc) / dt) : 0.0;
     /* If the previous step moved the grid but this one does not, the BDF2 grid term of the
