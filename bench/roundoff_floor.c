@@ -4,12 +4,11 @@
  * off, 12 iterations each; prints, for steps 3-5, DBL_EPSILON S, the least residual reached
  * and their ratio (the default floor is 1 DBL_EPSILON S).
  *   roundoff_floor mesh.su2|NAME:ns:nl mach alpha_deg dt */
-#include <float.h>
 #include <math.h>
 
 #include "bench_common.h"
 #include "aeroserv/flow.h"
-#include "flow/flow_internal.h" /* aeroserv__flow_roundoff_scale */
+#include "flow/flow_internal.h" /* aeroserv__flow_roundoff_floor */
 
 int main(int argc, char **argv)
 {
@@ -54,7 +53,7 @@ int main(int argc, char **argv)
             return 1;
         }
         const double best = r0 / pow(10.0, r.orders);
-        const double es = DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, (n == 0 ? 2.0 : 4.0) / dt);
+        const double es = aeroserv__flow_roundoff_floor(f, f->w, 1.0, (n == 0 ? 2.0 : 4.0) / dt); /* eps S */
         if (n >= 3) printf("%4d   %.3e    %.3e       %.3f\n", n, es, best, best / es);
     }
     aeroserv_flow_destroy(f);

@@ -3,7 +3,6 @@
  * (3 S(n->n+1) - S(n-1->n)) / (2 dt) of the swept areas, whose sums are exactly the
  * BDF2 derivative of the dual areas V^{n+1} = V^n + sum S(n->n+1): the discrete geometric
  * conservation law holds for the implicit scheme too. */
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -192,8 +191,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         f->nu_hold = 1;
     }
     /* the round-off floor of the residual (docs/theory.md §7.6): no iteration gets below it */
-    const double res_floor =
-        o.floor > 0 ? o.floor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, (ca + cb + cc) / dt) : 0.0;
+    const double res_floor = aeroserv__flow_roundoff_floor(f, f->w, o.floor, (ca + cb + cc) / dt);
     /* If the previous step moved the grid but this one does not, the BDF2 grid term of the
      * previous interval is still owed: treat it as moving with zero new swept areas. */
     int grid_terms = moving;

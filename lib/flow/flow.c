@@ -1,5 +1,4 @@
 /* Flow solver handle: creation, steady solve, time-accurate step, loads, fields. */
-#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -459,7 +458,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
     if (o.load_window < 2) o.load_window = 2;
     if (f->moving) static_metrics(f);
     /* the round-off floor of the residual (docs/theory.md §7.6) */
-    const double res_floor = o.floor > 0 ? o.floor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, f->w, 0.0) : 0.0;
+    const double res_floor = aeroserv__flow_roundoff_floor(f, f->w, o.floor, 0.0);
     aeroserv_flow_steady_report r = {0, 0, 0, 0, 0};
     aeroserv_status st = AEROSERV_ERR_NOT_CONVERGED;
     aeroserv_flow_loads hist = {0, 0, 0, 0, 0, 0};

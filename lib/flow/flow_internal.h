@@ -170,8 +170,11 @@ long aeroserv__flow_find_bad(const aeroserv_flow *f, double *const w[AEROSERV__N
  * nodes of (sum over the node's edges of |m_ij| |n_ij| + wall/far-field face terms) / V_i +
  * bdf rho_i, with m_ij the mean momentum of the edge and bdf the sum of the magnitudes of the
  * BDF coefficients over dt (0 for a steady residual). Serial, in node order (the same bits for
- * any thread count); scratch in f->tmp[0]. docs/theory.md §7.6. */
+ * any thread count); scratch in f->tmp[0..1]. docs/theory.md §7.6. */
 double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV__NV], double bdf);
+/* The round-off floor of the convergence tests: factor * DBL_EPSILON * S (S as above, scratch
+ * in f->tmp[0..1]); 0 where factor is 0 (the floor off). */
+double aeroserv__flow_roundoff_floor(aeroserv_flow *f, double *const w[AEROSERV__NV], double factor, double bdf);
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long node, double *const w[AEROSERV__NV]);
 
 /* partition.c: the partition (sets edge, cell_edge to the schedule's order), threads to

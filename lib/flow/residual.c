@@ -1,5 +1,6 @@
 /* Edge-based residual: central convective fluxes, JST dissipation, wall and
  * characteristic far-field boundaries, ALE grid terms. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -397,13 +398,15 @@ double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV_
 {
     const size_t nn = f->nn;
     const double *r = w[0], *mx = w[1], *my = w[2];
-    double *s = f->tmp[0];
-    for (size_t i = 0; i < nn; i++) s[i] = 0;
+    double *s = f->tmp[0], *m = f->tmp[1]; /* the sums; |m_i| once per node */
+    for (size_t i = 0; i < nn; i++) {
+        s[i] = 0;
+        m[i] = sqrt(mx[i] * mx[i] + my[i] * my[i]);
+    }
     for (size_t k = 0; k < f->ne; k++) {
         const int i = f->edge[2 * k], j = f->edge[2 * k + 1];
         const double nx = f->enx[k], ny = f->eny[k];
-        const double m = 0.5 * (sqrt(mx[i] * mx[i] + my[i] * my[i]) + sqrt(mx[j] * mx[j] + my[j] * my[j]));
-        const double t = m * sqrt(nx * nx + ny * ny);
+        const double t = 0.5 * (m[i] + m[j]) * sqrt(nx * nx + ny * ny);
         s[i] += t;
         s[j] += t;
     }
@@ -412,7 +415,7 @@ double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV_
         for (size_t q = 0; q < bl[b]->n; q++) {
             const int i = bl[b]->node[q];
             const double nx = bl[b]->nx[q], ny = bl[b]->ny[q];
-            s[i] += sqrt(mx[i] * mx[i] + my[i] * my[i]) * sqrt(nx * nx + ny * ny);
+            s[i] += m[i] * sqrt(nx * nx + ny * ny);
         }
     double sum = 0;
     for (size_t i = 0; i < nn; i++) {
@@ -420,6 +423,11 @@ double aeroserv__flow_roundoff_scale(aeroserv_flow *f, double *const w[AEROSERV_
         sum += q * q;
     }
     return sqrt(sum / (double)nn);
+}
+
+double aeroserv__flow_roundoff_floor(aeroserv_flow *f, double *const w[AEROSERV__NV], double factor, double bdf)
+{
+    return factor > 0 ? factor * DBL_EPSILON * aeroserv__flow_roundoff_scale(f, w, bdf) : 0.0;
 }
 
 aeroserv_status aeroserv__flow_breakdown(aeroserv_flow *f, long i, double *const w[AEROSERV__NV])
