@@ -39,6 +39,8 @@ struct aeroserv__nk {
     double *ptd;            /* per node: V / dtau of the pseudo time */
     double *best[AEROSERV__NV]; /* the iterate of least residual of a dual-time step (structure of arrays) */
     double w_rms;           /* RMS of the base state (finite-difference step) */
+    int factored;           /* a, dinv hold a factored preconditioner */
+    float *af, *dinvf;      /* a, dinv of the factor rounded to single precision (the solves') */
 };
 
 void aeroserv__flow_nk_free(aeroserv_flow *f)
@@ -51,6 +53,8 @@ void aeroserv__flow_nk_free(aeroserv_flow *f)
     free(k->epos);
     free(k->a);
     free(k->dinv);
+    free(k->af);
+    free(k->dinvf);
     free(k->mark);
     free(k->v);
     free(k->z);
@@ -88,6 +92,8 @@ static aeroserv_status nk_alloc(aeroserv_flow *f, int m)
     k->epos = aeroserv__malloc_array(2 * f->ne, sizeof(int));
     k->a = aeroserv__malloc_array(nnz * BS, sizeof(double));
     k->dinv = aeroserv__malloc_array(nn * BS, sizeof(double));
+    k->af = aeroserv__malloc_array(nnz * BS, sizeof(float));
+    k->dinvf = aeroserv__malloc_array(nn * BS, sizeof(float));
     k->mark = aeroserv__malloc_array(nn, sizeof(int));
     k->v = aeroserv__malloc_array((size_t)(m + 1) * n4, sizeof(double));
     k->z = aeroserv__malloc_array(n4, sizeof(double));
@@ -99,7 +105,7 @@ static aeroserv_status nk_alloc(aeroserv_flow *f, int m)
     k->sn = aeroserv__calloc_array((size_t)m, sizeof(double));
     k->y = aeroserv__calloc_array((size_t)m, sizeof(double));
     k->ptd = aeroserv__malloc_array(nn, sizeof(double));
-    int ok = k->rs && k->col && k->diag && k->epos && k->a && k->dinv && k->mark && k->v && k->z && k->r0 && k->rb &&
+    int ok = k->rs && k->col && k->diag && k->epos && k->a && k->dinv && k->af && k->dinvf && k->mark && k->v && k->z && k->r0 && k->rb &&
              k->h && k->g && k->cs && k->sn && k->y && k->ptd;
     for (int c = 0; c < AEROSERV__NV && ok; c++)
         ok = (k->ws[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL &&
@@ -227,6 +233,7 @@ static void assemble(aeroserv_flow *f, double inv_tau, double time_coef, const d
     aeroserv__nk *k = f->nk;
     const double g1 = f->gamma - 1.0;
     double *const *w = f->w;
+    k->factored = 0; /* a no longer holds a factor */
     memset(k->a, 0, k->nnz * BS * sizeof(double));
     double Ji[BS], Jj[BS];
     for (size_t e = 0; e < f->ne; e++) {
@@ -343,14 +350,15 @@ static long ilu0(aeroserv__nk *k)
     return -1;
 }
 
-/* t -= sum of the blocks q0 .. q1 - 1 of a row times x at their columns. The row's sum is
- * kept in locals: through x the block products would be serialised by possible aliasing
- * (ilu_solve 10-15 % faster, bench/README.md). */
+/* t -= sum of the blocks q0 .. q1 - 1 of the single-precision factor's row times x at their
+ * columns. The row's sum is kept in locals: through x the block products would be
+ * serialised by possible aliasing (ilu_solve 10-15 % faster, bench/README.md). */
 static inline void row_sub(const aeroserv__nk *k, int q0, int q1, const double *x, double t[4])
 {
     double t0 = t[0], t1 = t[1], t2 = t[2], t3 = t[3];
     for (int q = q0; q < q1; q++) {
-        const double *A = k->a + (size_t)q * BS, *xc = x + NB * (size_t)k->col[q];
+        const float *A = k->af + (size_t)q * BS;
+        const double *xc = x + NB * (size_t)k->col[q];
         const double x0 = xc[0], x1 = xc[1], x2 = xc[2], x3 = xc[3];
         t0 -= A[0] * x0 + A[1] * x1 + A[2] * x2 + A[3] * x3;
         t1 -= A[4] * x0 + A[5] * x1 + A[6] * x2 + A[7] * x3;
@@ -363,7 +371,16 @@ static inline void row_sub(const aeroserv__nk *k, int q0, int q1, const double *
     t[3] = t3;
 }
 
-/* x = (LU)^-1 b (x may be b). */
+/* The factor in a and dinv rounded to single precision into af and dinvf, which the solves
+ * use: they read half the bytes, and a preconditioner needs no more digits (docs/theory.md
+ * §7.1). */
+static void round_factor(aeroserv__nk *k)
+{
+    for (size_t q = 0; q < k->nnz * BS; q++) k->af[q] = (float)k->a[q];
+    for (size_t q = 0; q < k->nn * BS; q++) k->dinvf[q] = (float)k->dinv[q];
+}
+
+/* x = (LU)^-1 b (x may be b), with the single-precision factor. */
 static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
 {
     const size_t nn = k->nn;
@@ -373,7 +390,7 @@ static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
         double t[4];
         memcpy(t, x + NB * i, sizeof t);
         row_sub(k, k->diag[i] + 1, k->rs[i + 1], x, t);
-        const double *D = k->dinv + i * BS;
+        const float *D = k->dinvf + i * BS;
         for (int r = 0; r < 4; r++) x[NB * i + r] = D[4 * r] * t[0] + D[4 * r + 1] * t[1] + D[4 * r + 2] * t[2] + D[4 * r + 3] * t[3];
     }
 }
@@ -465,45 +482,57 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         k->ptd[i] = f->lam[i] / cfl;
         for (int c = 0; c < AEROSERV__NV; c++) k->rb[NB * i + c] = f->res[c][i];
     }
-    assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
-    long bad = ilu0(k);
-    if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
-        f->nk_fail_inject--;
-        bad = 0;
-    }
-    if (bad >= 0)
-        return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED, "Newton-Krylov: singular block ILU pivot at node %ld",
-                              bad);
-    /* GMRES(m), right preconditioned, from dW = 0: r0 = -R* */
-    double *V = k->v, *H = k->h;
-    /* GMRES works on the rows scaled by 1/V (the norm of the convergence test, R/V), with
-     * the preconditioner scaled to match: the operator (J z)/V with z = M^-1 (V v) */
-    for (size_t q = 0; q < n4; q++) V[q] = -k->rb[q] / f->vol[q / NB];
-    double beta = sqrt(dot(V, V, n4));
+    /* the factor of the last iteration is kept when asked (o->reuse: a later iteration of
+     * the same dual-time step); where GMRES with a kept factor stalls, the system is
+     * factored afresh and solved again (docs/theory.md §7.1) */
+    int fresh = !(o->reuse && k->factored), j = 0;
     st->krylov = 0;
-    st->lin_drop = 1.0;
-    if (!(beta > 0)) {
-        st->update_scale = 0;
-        return AEROSERV_OK;
-    }
-    cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
-    memset(k->g, 0, (size_t)(m + 1) * sizeof(double));
-    k->g[0] = beta;
-    int j = 0;
-    for (; j < m; j++) {
-        double *vj = V + (size_t)j * n4, *vn = V + (size_t)(j + 1) * n4;
-        for (size_t q = 0; q < n4; q++) k->r0[q] = vj[q] * f->vol[q / NB];
-        ilu_solve(k, k->r0, k->z);
-        jac_vec(f, sys, k->z, vn);
-        for (size_t q = 0; q < n4; q++) vn[q] /= f->vol[q / NB];
-        const double hn = gmres_column(k, V, H, n4, m, j);
-        st->lin_drop = fabs(k->g[j + 1]) / beta;
-        if (st->lin_drop <= o->krylov_tol || !(hn > 0)) {
-            j++;
-            break;
+    for (;;) {
+        if (fresh) {
+            assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
+            long bad = ilu0(k);
+            if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
+                f->nk_fail_inject--;
+                bad = 0;
+            }
+            if (bad >= 0)
+                return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED,
+                                      "Newton-Krylov: singular block ILU pivot at node %ld", bad);
+            round_factor(k);
+            k->factored = 1;
         }
+        /* GMRES(m), right preconditioned, from dW = 0: r0 = -R* */
+        double *V = k->v, *H = k->h;
+        /* GMRES works on the rows scaled by 1/V (the norm of the convergence test, R/V), with
+         * the preconditioner scaled to match: the operator (J z)/V with z = M^-1 (V v) */
+        for (size_t q = 0; q < n4; q++) V[q] = -k->rb[q] / f->vol[q / NB];
+        double beta = sqrt(dot(V, V, n4));
+        st->lin_drop = 1.0;
+        if (!(beta > 0)) {
+            st->update_scale = 0;
+            return AEROSERV_OK;
+        }
+        cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
+        memset(k->g, 0, (size_t)(m + 1) * sizeof(double));
+        k->g[0] = beta;
+        for (j = 0; j < m; j++) {
+            double *vj = V + (size_t)j * n4, *vn = V + (size_t)(j + 1) * n4;
+            for (size_t q = 0; q < n4; q++) k->r0[q] = vj[q] * f->vol[q / NB];
+            ilu_solve(k, k->r0, k->z);
+            jac_vec(f, sys, k->z, vn);
+            for (size_t q = 0; q < n4; q++) vn[q] /= f->vol[q / NB];
+            const double hn = gmres_column(k, V, H, n4, m, j);
+            st->lin_drop = fabs(k->g[j + 1]) / beta;
+            if (st->lin_drop <= o->krylov_tol || !(hn > 0)) {
+                j++;
+                break;
+            }
+        }
+        st->krylov += j;
+        if (fresh || st->lin_drop <= AEROSERV__NK_STALL) break;
+        fresh = 1;
     }
-    st->krylov = j;
+    double *V = k->v, *H = k->h;
     gmres_solve_y(k, H, m, j);
     /* V y: the basis is column major, n4 x j */
     cblas_dgemv(CblasColMajor, CblasNoTrans, (blasint)n4, j, 1.0, V, (blasint)n4, k->y, 1, 0.0, k->r0, 1);
@@ -570,6 +599,7 @@ aeroserv_status aeroserv__flow_nk_assemble_check(aeroserv_flow *f, const aeroser
         return AEROSERV_OK;
     }
     if (ilu0(k) >= 0) return AEROSERV_ERR_NOT_CONVERGED;
+    round_factor(k);
     ilu_solve(k, x, y);
     return AEROSERV_OK;
 }
@@ -689,6 +719,8 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     k.diag = aeroserv__malloc_array(nn, sizeof(int));
     k.a = aeroserv__malloc_array(nnz * BS, sizeof(double));
     k.dinv = aeroserv__malloc_array(nn * BS, sizeof(double));
+    k.af = aeroserv__malloc_array(nnz * BS, sizeof(float));
+    k.dinvf = aeroserv__malloc_array(nn * BS, sizeof(float));
     k.mark = aeroserv__malloc_array(nn, sizeof(int));
     double *V = aeroserv__malloc_array((size_t)(m + 1) * n4, sizeof(double)), *z = aeroserv__malloc_array(n4, sizeof(double));
     double *H = aeroserv__calloc_array((size_t)(m + 1) * (size_t)m, sizeof(double));
@@ -699,7 +731,7 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     k.sn = sn;
     k.y = y;
     aeroserv_status st = AEROSERV_ERR_NO_MEMORY;
-    if (!k.diag || !k.a || !k.dinv || !k.mark || !V || !z || !H || !g || !cs || !sn || !y || reps < 1) goto out;
+    if (!k.diag || !k.a || !k.dinv || !k.af || !k.dinvf || !k.mark || !V || !z || !H || !g || !cs || !sn || !y || reps < 1) goto out;
     st = AEROSERV_ERR_NOT_CONVERGED;
     for (size_t i = 0; i < nn; i++) {
         k.diag[i] = -1;
@@ -714,6 +746,7 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     for (int r = 0; r < reps; r++) {
         memcpy(k.a, a, nnz * BS * sizeof(double));
         if (ilu0(&k) >= 0) goto out;
+        round_factor(&k);
     }
     double t2 = now();
     sec[0] = ((t2 - t1) - (t1 - t0)) / reps;
@@ -753,6 +786,8 @@ out:
     free(k.diag);
     free(k.a);
     free(k.dinv);
+    free(k.af);
+    free(k.dinvf);
     free(k.mark);
     free(V);
     free(z);
