@@ -13,6 +13,7 @@
  * whose results do not depend on the thread count, so the iterations are bit-identical for
  * any number of threads. */
 #include <cblas.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -380,6 +381,16 @@ static void round_factor(aeroserv__nk *k)
     for (size_t q = 0; q < k->nn * BS; q++) k->dinvf[q] = (float)k->dinv[q];
 }
 
+/* The first row whose inverted pivot is beyond single precision (a near-singular pivot
+ * the rounding would turn into infinities), or -1. */
+static long pivot_out_of_range(const aeroserv__nk *k)
+{
+    for (size_t i = 0; i < k->nn; i++)
+        for (int q = 0; q < BS; q++)
+            if (!(fabs(k->dinv[i * BS + (size_t)q]) <= FLT_MAX)) return (long)i;
+    return -1;
+}
+
 /* x = (LU)^-1 b (x may be b), with the single-precision factor. */
 static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
 {
@@ -491,6 +502,7 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         if (fresh) {
             assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
             long bad = ilu0(k);
+            if (bad < 0) bad = pivot_out_of_range(k);
             if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
                 f->nk_fail_inject--;
                 bad = 0;
