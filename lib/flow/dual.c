@@ -218,7 +218,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0, pass = 0, fresh = 1; /* fresh: the first attempt (no restart, no fallback) */
-    int reuse_ok = 1; /* later Newton iterations may keep the step's factor */
+    int reuse_ok = 1, redo = 0; /* reuse_ok: later Newton iterations may keep the step's factor */
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -231,7 +231,7 @@ retry:;
     double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl, res_best = 0;
     int nk_bad = 0, predicted = 0;
     double max0 = 0;
-    if (fresh && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
+    if ((fresh || redo) && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
         /* the residual of w^n stays the reference of the orders; the iterations start from
          * the extrapolation where both its RMS and its largest density residual are below
          * those of w^n (docs/theory.md §7.4) */
@@ -241,7 +241,7 @@ retry:;
         max0 = max_density_residual(f);
         predicted = extrapolate(f, dt);
     }
-    fresh = 0;
+    fresh = redo = 0;
     for (int it = 1; it <= o.max_inner; it++) {
         if (o.scheme != AEROSERV_STEADY_RK5) {
             aeroserv__flow_eval(f, f->w, &sys);
@@ -351,8 +351,10 @@ retry:;
         }
     }
     if (o.scheme == AEROSERV_STEADY_NEWTON && !r.converged && reuse_ok) {
-        /* at the cap with kept factors: the step again from w^n, factored at every iteration */
+        /* at the cap with kept factors: the step again from its start (w^n, extrapolated as
+         * the first attempt was), factored at every iteration */
         reuse_ok = 0;
+        redo = 1;
         spent += r.inner;
         aeroserv__flow_copy_state(f->w, f->w0, nn);
         goto retry;

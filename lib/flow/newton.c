@@ -13,7 +13,6 @@
  * whose results do not depend on the thread count, so the iterations are bit-identical for
  * any number of threads. */
 #include <cblas.h>
-#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -41,7 +40,6 @@ struct aeroserv__nk {
     double *best[AEROSERV__NV]; /* the iterate of least residual of a dual-time step (structure of arrays) */
     double w_rms;           /* RMS of the base state (finite-difference step) */
     int factored;           /* a, dinv hold a factored preconditioner */
-    float *af, *dinvf;      /* a, dinv of the factor rounded to single precision (the solves') */
 };
 
 void aeroserv__flow_nk_free(aeroserv_flow *f)
@@ -54,8 +52,6 @@ void aeroserv__flow_nk_free(aeroserv_flow *f)
     free(k->epos);
     free(k->a);
     free(k->dinv);
-    free(k->af);
-    free(k->dinvf);
     free(k->mark);
     free(k->v);
     free(k->z);
@@ -93,8 +89,6 @@ static aeroserv_status nk_alloc(aeroserv_flow *f, int m)
     k->epos = aeroserv__malloc_array(2 * f->ne, sizeof(int));
     k->a = aeroserv__malloc_array(nnz * BS, sizeof(double));
     k->dinv = aeroserv__malloc_array(nn * BS, sizeof(double));
-    k->af = aeroserv__malloc_array(nnz * BS, sizeof(float));
-    k->dinvf = aeroserv__malloc_array(nn * BS, sizeof(float));
     k->mark = aeroserv__malloc_array(nn, sizeof(int));
     k->v = aeroserv__malloc_array((size_t)(m + 1) * n4, sizeof(double));
     k->z = aeroserv__malloc_array(n4, sizeof(double));
@@ -106,7 +100,7 @@ static aeroserv_status nk_alloc(aeroserv_flow *f, int m)
     k->sn = aeroserv__calloc_array((size_t)m, sizeof(double));
     k->y = aeroserv__calloc_array((size_t)m, sizeof(double));
     k->ptd = aeroserv__malloc_array(nn, sizeof(double));
-    int ok = k->rs && k->col && k->diag && k->epos && k->a && k->dinv && k->af && k->dinvf && k->mark && k->v && k->z && k->r0 && k->rb &&
+    int ok = k->rs && k->col && k->diag && k->epos && k->a && k->dinv && k->mark && k->v && k->z && k->r0 && k->rb &&
              k->h && k->g && k->cs && k->sn && k->y && k->ptd;
     for (int c = 0; c < AEROSERV__NV && ok; c++)
         ok = (k->ws[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL &&
@@ -351,15 +345,14 @@ static long ilu0(aeroserv__nk *k)
     return -1;
 }
 
-/* t -= sum of the blocks q0 .. q1 - 1 of the single-precision factor's row times x at their
- * columns. The row's sum is kept in locals: through x the block products would be
- * serialised by possible aliasing (ilu_solve 10-15 % faster, bench/README.md). */
+/* t -= sum of the blocks q0 .. q1 - 1 of a row times x at their columns. The row's sum is
+ * kept in locals: through x the block products would be serialised by possible aliasing
+ * (ilu_solve 10-15 % faster, bench/README.md). */
 static inline void row_sub(const aeroserv__nk *k, int q0, int q1, const double *x, double t[4])
 {
     double t0 = t[0], t1 = t[1], t2 = t[2], t3 = t[3];
     for (int q = q0; q < q1; q++) {
-        const float *A = k->af + (size_t)q * BS;
-        const double *xc = x + NB * (size_t)k->col[q];
+        const double *A = k->a + (size_t)q * BS, *xc = x + NB * (size_t)k->col[q];
         const double x0 = xc[0], x1 = xc[1], x2 = xc[2], x3 = xc[3];
         t0 -= A[0] * x0 + A[1] * x1 + A[2] * x2 + A[3] * x3;
         t1 -= A[4] * x0 + A[5] * x1 + A[6] * x2 + A[7] * x3;
@@ -372,26 +365,7 @@ static inline void row_sub(const aeroserv__nk *k, int q0, int q1, const double *
     t[3] = t3;
 }
 
-/* The factor in a and dinv rounded to single precision into af and dinvf, which the solves
- * use: they read half the bytes, and a preconditioner needs no more digits (docs/theory.md
- * §7.1). */
-static void round_factor(aeroserv__nk *k)
-{
-    for (size_t q = 0; q < k->nnz * BS; q++) k->af[q] = (float)k->a[q];
-    for (size_t q = 0; q < k->nn * BS; q++) k->dinvf[q] = (float)k->dinv[q];
-}
-
-/* The first row whose inverted pivot is beyond single precision (a near-singular pivot
- * the rounding would turn into infinities), or -1. */
-static long pivot_out_of_range(const aeroserv__nk *k)
-{
-    for (size_t i = 0; i < k->nn; i++)
-        for (int q = 0; q < BS; q++)
-            if (!(fabs(k->dinv[i * BS + (size_t)q]) <= FLT_MAX)) return (long)i;
-    return -1;
-}
-
-/* x = (LU)^-1 b (x may be b), with the single-precision factor. */
+/* x = (LU)^-1 b (x may be b). */
 static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
 {
     const size_t nn = k->nn;
@@ -401,7 +375,7 @@ static void ilu_solve(const aeroserv__nk *k, const double *b, double *x)
         double t[4];
         memcpy(t, x + NB * i, sizeof t);
         row_sub(k, k->diag[i] + 1, k->rs[i + 1], x, t);
-        const float *D = k->dinvf + i * BS;
+        const double *D = k->dinv + i * BS;
         for (int r = 0; r < 4; r++) x[NB * i + r] = D[4 * r] * t[0] + D[4 * r + 1] * t[1] + D[4 * r + 2] * t[2] + D[4 * r + 3] * t[3];
     }
 }
@@ -502,7 +476,6 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         if (fresh) {
             assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
             long bad = ilu0(k);
-            if (bad < 0) bad = pivot_out_of_range(k);
             if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
                 f->nk_fail_inject--;
                 bad = 0;
@@ -510,7 +483,6 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
             if (bad >= 0)
                 return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED,
                                       "Newton-Krylov: singular block ILU pivot at node %ld", bad);
-            round_factor(k);
             k->factored = 1;
         }
         /* GMRES(m), right preconditioned, from dW = 0: r0 = -R* */
@@ -611,7 +583,6 @@ aeroserv_status aeroserv__flow_nk_assemble_check(aeroserv_flow *f, const aeroser
         return AEROSERV_OK;
     }
     if (ilu0(k) >= 0) return AEROSERV_ERR_NOT_CONVERGED;
-    round_factor(k);
     ilu_solve(k, x, y);
     return AEROSERV_OK;
 }
@@ -731,8 +702,6 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     k.diag = aeroserv__malloc_array(nn, sizeof(int));
     k.a = aeroserv__malloc_array(nnz * BS, sizeof(double));
     k.dinv = aeroserv__malloc_array(nn * BS, sizeof(double));
-    k.af = aeroserv__malloc_array(nnz * BS, sizeof(float));
-    k.dinvf = aeroserv__malloc_array(nn * BS, sizeof(float));
     k.mark = aeroserv__malloc_array(nn, sizeof(int));
     double *V = aeroserv__malloc_array((size_t)(m + 1) * n4, sizeof(double)), *z = aeroserv__malloc_array(n4, sizeof(double));
     double *H = aeroserv__calloc_array((size_t)(m + 1) * (size_t)m, sizeof(double));
@@ -743,7 +712,7 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     k.sn = sn;
     k.y = y;
     aeroserv_status st = AEROSERV_ERR_NO_MEMORY;
-    if (!k.diag || !k.a || !k.dinv || !k.af || !k.dinvf || !k.mark || !V || !z || !H || !g || !cs || !sn || !y || reps < 1) goto out;
+    if (!k.diag || !k.a || !k.dinv || !k.mark || !V || !z || !H || !g || !cs || !sn || !y || reps < 1) goto out;
     st = AEROSERV_ERR_NOT_CONVERGED;
     for (size_t i = 0; i < nn; i++) {
         k.diag[i] = -1;
@@ -758,7 +727,6 @@ aeroserv_status aeroserv__nk_bench_solve(size_t nn, const int *rs, const int *co
     for (int r = 0; r < reps; r++) {
         memcpy(k.a, a, nnz * BS * sizeof(double));
         if (ilu0(&k) >= 0) goto out;
-        round_factor(&k);
     }
     double t2 = now();
     sec[0] = ((t2 - t1) - (t1 - t0)) / reps;
@@ -798,8 +766,6 @@ out:
     free(k.diag);
     free(k.a);
     free(k.dinv);
-    free(k.af);
-    free(k.dinvf);
     free(k.mark);
     free(V);
     free(z);
