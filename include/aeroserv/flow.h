@@ -264,7 +264,7 @@ enum aeroserv_dual_start {
 /** @brief Options of aeroserv_flow_step_dual(). Initialise with aeroserv_flow_dual_opts_init(). */
 typedef struct aeroserv_flow_dual_opts {
     size_t struct_size;      /**< set by dual_opts_init */
-    int max_inner;           /**< pseudo-time iterations per attempt of a physical step, at most (default 100; a Newton-Krylov step that stops here with the factor kept over its iterations is done once more from w^n, factored at every iteration: docs/theory.md §7.1) */
+    int max_inner;           /**< pseudo-time iterations per physical step, at most (default 100) */
     double orders;           /**< stop the inner iterations when the unsteady density residual fell
                                   this many orders below its value at the first one (default 2) */
     int scheme;              /**< inner scheme: AEROSERV_STEADY_LUSGS (default), AEROSERV_STEADY_RK5 or
@@ -300,7 +300,7 @@ typedef struct aeroserv_flow_dual_opts {
 
 /** @brief What one dual-time step did. */
 typedef struct aeroserv_flow_dual_report {
-    int inner;               /**< pseudo-time iterations done (with those of attempts restarted at a ten times smaller pseudo-time CFL number after a non-physical inner state, up to three restarts, and of a Newton-Krylov attempt that stopped at max_inner and was done again) */
+    int inner;               /**< pseudo-time iterations done (with those of attempts restarted at a ten times smaller pseudo-time CFL number after a non-physical inner state, up to three restarts) */
     double orders;           /**< residual drop reached, orders of magnitude */
     int converged;           /**< 1 if the drop asked for was reached */
     int order;               /**< time order of the step: 1 (first step, BDF1) or 2 (BDF2) */

@@ -209,7 +209,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     const aeroserv__flow_sys sys = {dt, ca, cb, cc, grid_terms, inv_tau};
     int mg = o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5;
     if (mg) aeroserv__flow_mg_geometry(f);
-    aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol, 0};
+    const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
     aeroserv_flow_dual_report r = {0, 0, 0, bdf2 ? 2 : 1};
     /* A state that turns non-physical inside the inner iterations (a strong transient met
      * with the large pseudo-time steps) is not the end of the step: the iterations restart
@@ -218,7 +218,6 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0, pass = 0, fresh = 1; /* fresh: the first attempt (no restart, no fallback) */
-    int reuse_ok = 1, redo = 0; /* reuse_ok: later Newton iterations may keep the step's factor */
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -231,7 +230,7 @@ retry:;
     double res0 = 0, res_prev = 0, nk_cfl = o.cfl, nk_floor = o.cfl, res_best = 0;
     int nk_bad = 0, predicted = 0;
     double max0 = 0;
-    if ((fresh || redo) && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
+    if (fresh && pass == 0 && o.start == AEROSERV_DUAL_START_EXTRAPOLATED && o.scheme != AEROSERV_STEADY_RK5) {
         /* the residual of w^n stays the reference of the orders; the iterations start from
          * the extrapolation where both its RMS and its largest density residual are below
          * those of w^n (docs/theory.md §7.4) */
@@ -241,7 +240,7 @@ retry:;
         max0 = max_density_residual(f);
         predicted = extrapolate(f, dt);
     }
-    fresh = redo = 0;
+    fresh = 0;
     for (int it = 1; it <= o.max_inner; it++) {
         if (o.scheme != AEROSERV_STEADY_RK5) {
             aeroserv__flow_eval(f, f->w, &sys);
@@ -285,7 +284,6 @@ retry:;
                     if (nk_cfl > 1e4 * o.cfl) nk_cfl = 1e4 * o.cfl;
                 }
                 res_prev = res;
-                nko.reuse = reuse_ok && it > 1 && !nk_bad; /* the factor of the last iteration */
                 st = aeroserv__flow_nk_iterate(f, &sys, nk_cfl, &nko, &ns);
                 if (st == AEROSERV_ERR_NOT_CONVERGED) { /* a singular ILU pivot */
                     st = AEROSERV_OK;
@@ -294,7 +292,7 @@ retry:;
                 }
                 if (st != AEROSERV_OK) goto restore;
                 f->krylov_total += ns.krylov;
-                nk_bad = ns.lin_drop > AEROSERV__NK_STALL || ns.update_scale < 0.1;
+                nk_bad = ns.lin_drop > 0.5 || ns.update_scale < 0.1;
             } else {
                 aeroserv__flow_lusgs_update(f, o.cfl * cfl_scale, o.omega, ca / dt);
                 if (mg) aeroserv__flow_mg_correct(f, &sys, o.cfl * cfl_scale, o.omega, o.mg_cycle);
@@ -349,15 +347,6 @@ retry:;
             st = aeroserv__flow_breakdown(f, bad, f->w);
             goto restore;
         }
-    }
-    if (o.scheme == AEROSERV_STEADY_NEWTON && !r.converged && reuse_ok) {
-        /* at the cap with kept factors: the step again from its start (w^n, extrapolated as
-         * the first attempt was), factored at every iteration */
-        reuse_ok = 0;
-        redo = 1;
-        spent += r.inner;
-        aeroserv__flow_copy_state(f->w, f->w0, nn);
-        goto retry;
     }
     if (o.scheme == AEROSERV_STEADY_NEWTON && !r.converged && res_best > 0) {
         /* At the cap the step ends on its iterate of least residual, not on its last: the

@@ -551,7 +551,7 @@ aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow
             }
             if (newton) {
                 /* switched evolution relaxation: the CFL number grows as the residual falls */
-                const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol, 0};
+                const aeroserv__nk_opts nko = {o.krylov_max, o.krylov_tol};
                 aeroserv__nk_stats ns;
                 cfl = finish ? nk_fac * o.newton_cfl_start * nk_res0 / (res > 0 ? res : 1e-300)
                              : nk_fac * o.cfl_start * r.residual0 / (res > 0 ? res : 1e-300);

@@ -211,10 +211,7 @@ typedef struct aeroserv__nk aeroserv__nk;
 typedef struct aeroserv__nk_opts {
     int krylov_max;          /* GMRES iterations (Krylov space size), at most */
     double krylov_tol;       /* relative drop of the linear residual asked */
-    int reuse;               /* keep the preconditioner factored by the last iteration */
 } aeroserv__nk_opts;
-/* A GMRES solve whose linear residual stays above this fraction of its start has stalled. */
-#define AEROSERV__NK_STALL 0.5
 typedef struct aeroserv__nk_stats {
     int krylov;              /* GMRES iterations done */
     double lin_drop;         /* linear residual reached / initial */

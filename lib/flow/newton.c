@@ -39,7 +39,6 @@ struct aeroserv__nk {
     double *ptd;            /* per node: V / dtau of the pseudo time */
     double *best[AEROSERV__NV]; /* the iterate of least residual of a dual-time step (structure of arrays) */
     double w_rms;           /* RMS of the base state (finite-difference step) */
-    int factored;           /* a, dinv hold a factored preconditioner */
 };
 
 void aeroserv__flow_nk_free(aeroserv_flow *f)
@@ -228,7 +227,6 @@ static void assemble(aeroserv_flow *f, double inv_tau, double time_coef, const d
     aeroserv__nk *k = f->nk;
     const double g1 = f->gamma - 1.0;
     double *const *w = f->w;
-    k->factored = 0; /* a no longer holds a factor */
     memset(k->a, 0, k->nnz * BS * sizeof(double));
     double Ji[BS], Jj[BS];
     for (size_t e = 0; e < f->ne; e++) {
@@ -467,56 +465,45 @@ aeroserv_status aeroserv__flow_nk_iterate(aeroserv_flow *f, const aeroserv__flow
         k->ptd[i] = f->lam[i] / cfl;
         for (int c = 0; c < AEROSERV__NV; c++) k->rb[NB * i + c] = f->res[c][i];
     }
-    /* the factor of the last iteration is kept when asked (o->reuse: a later iteration of
-     * the same dual-time step); where GMRES with a kept factor stalls, the system is
-     * factored afresh and solved again (docs/theory.md §7.1) */
-    int fresh = !(o->reuse && k->factored), j = 0;
-    st->krylov = 0;
-    for (;;) {
-        if (fresh) {
-            assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
-            long bad = ilu0(k);
-            if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
-                f->nk_fail_inject--;
-                bad = 0;
-            }
-            if (bad >= 0)
-                return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED,
-                                      "Newton-Krylov: singular block ILU pivot at node %ld", bad);
-            k->factored = 1;
-        }
-        /* GMRES(m), right preconditioned, from dW = 0: r0 = -R* */
-        double *V = k->v, *H = k->h;
-        /* GMRES works on the rows scaled by 1/V (the norm of the convergence test, R/V), with
-         * the preconditioner scaled to match: the operator (J z)/V with z = M^-1 (V v) */
-        for (size_t q = 0; q < n4; q++) V[q] = -k->rb[q] / f->vol[q / NB];
-        double beta = sqrt(dot(V, V, n4));
-        st->lin_drop = 1.0;
-        if (!(beta > 0)) {
-            st->update_scale = 0;
-            return AEROSERV_OK;
-        }
-        cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
-        memset(k->g, 0, (size_t)(m + 1) * sizeof(double));
-        k->g[0] = beta;
-        for (j = 0; j < m; j++) {
-            double *vj = V + (size_t)j * n4, *vn = V + (size_t)(j + 1) * n4;
-            for (size_t q = 0; q < n4; q++) k->r0[q] = vj[q] * f->vol[q / NB];
-            ilu_solve(k, k->r0, k->z);
-            jac_vec(f, sys, k->z, vn);
-            for (size_t q = 0; q < n4; q++) vn[q] /= f->vol[q / NB];
-            const double hn = gmres_column(k, V, H, n4, m, j);
-            st->lin_drop = fabs(k->g[j + 1]) / beta;
-            if (st->lin_drop <= o->krylov_tol || !(hn > 0)) {
-                j++;
-                break;
-            }
-        }
-        st->krylov += j;
-        if (fresh || st->lin_drop <= AEROSERV__NK_STALL) break;
-        fresh = 1;
+    assemble(f, sys->inv_tau, sys->dt > 0 ? sys->ca / sys->dt : 0.0, k->ptd);
+    long bad = ilu0(k);
+    if (bad < 0 && f->nk_fail_inject > 0) { /* fault injection of the tests */
+        f->nk_fail_inject--;
+        bad = 0;
     }
+    if (bad >= 0)
+        return aeroserv__fail(&f->err, AEROSERV_ERR_NOT_CONVERGED, "Newton-Krylov: singular block ILU pivot at node %ld",
+                              bad);
+    /* GMRES(m), right preconditioned, from dW = 0: r0 = -R* */
     double *V = k->v, *H = k->h;
+    /* GMRES works on the rows scaled by 1/V (the norm of the convergence test, R/V), with
+     * the preconditioner scaled to match: the operator (J z)/V with z = M^-1 (V v) */
+    for (size_t q = 0; q < n4; q++) V[q] = -k->rb[q] / f->vol[q / NB];
+    double beta = sqrt(dot(V, V, n4));
+    st->krylov = 0;
+    st->lin_drop = 1.0;
+    if (!(beta > 0)) {
+        st->update_scale = 0;
+        return AEROSERV_OK;
+    }
+    cblas_dscal((blasint)n4, 1.0 / beta, V, 1);
+    memset(k->g, 0, (size_t)(m + 1) * sizeof(double));
+    k->g[0] = beta;
+    int j = 0;
+    for (; j < m; j++) {
+        double *vj = V + (size_t)j * n4, *vn = V + (size_t)(j + 1) * n4;
+        for (size_t q = 0; q < n4; q++) k->r0[q] = vj[q] * f->vol[q / NB];
+        ilu_solve(k, k->r0, k->z);
+        jac_vec(f, sys, k->z, vn);
+        for (size_t q = 0; q < n4; q++) vn[q] /= f->vol[q / NB];
+        const double hn = gmres_column(k, V, H, n4, m, j);
+        st->lin_drop = fabs(k->g[j + 1]) / beta;
+        if (st->lin_drop <= o->krylov_tol || !(hn > 0)) {
+            j++;
+            break;
+        }
+    }
+    st->krylov = j;
     gmres_solve_y(k, H, m, j);
     /* V y: the basis is column major, n4 x j */
     cblas_dgemv(CblasColMajor, CblasNoTrans, (blasint)n4, j, 1.0, V, (blasint)n4, k->y, 1, 0.0, k->r0, 1);

@@ -529,8 +529,7 @@ static void test_dual_roundoff_floor(void **state)
         assert_true(ra.converged);
         assert_true(ra.inner <= 4);
         assert_false(rb.converged);
-        /* at the cap twice: with the factor kept, then factored at every iteration */
-        assert_int_equal(rb.inner, 60);
+        assert_int_equal(rb.inner, 30);
         /* the floor (1 eps S) lies above what the iterations reach, and within an order of it */
         assert_true(best < DBL_EPSILON * S);
         assert_true(best > 0.01 * DBL_EPSILON * S);
