@@ -527,12 +527,12 @@ static aeroserv_status build_points(aeroserv_airfoil *af, const double *x0, cons
         y[i] = y0[k];
     }
     double tex = 0.5 * (x[0] + x[n - 1]), tey = 0.5 * (y[0] + y[n - 1]);
-    size_t jle = 0;
-    double dmax = -1.0;
-    for (size_t i = 0; i < n; i++) {
-        double ddx = x[i] - tex, ddy = y[i] - tey, d = ddx * ddx + ddy * ddy;
-        if (d > dmax) dmax = d, jle = i;
-    }
+    /* the provisional leading edge is the farthest point the check accepted (an interior
+     * one), found in the order the check saw: searched again in the reversed order, a tie
+     * could pick an end point (a fuzzer's input, tests/unit/test_geometry.c) */
+    double dmax;
+    const size_t j0 = aeroserv__points_farthest(x0, y0, n, &dmax);
+    const size_t jle = area < 0.0 ? n - 1 - j0 : j0;
     /* exact mirror symmetry of the data about y = 0 */
     int sym = (n % 2 == 1) && jle == n / 2 && y[jle] == 0.0;
     for (size_t i = 0; sym && i < n / 2; i++)

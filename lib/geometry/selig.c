@@ -9,6 +9,19 @@
 #define SELIG_LINE_MAX 1024 /* longest accepted line, bytes */
 #define SELIG_TEXT_MAX 80   /* longest excerpt of a line quoted in a message */
 
+size_t aeroserv__points_farthest(const double *x, const double *y, size_t n, double *d2)
+{
+    const double tx = 0.5 * (x[0] + x[n - 1]), ty = 0.5 * (y[0] + y[n - 1]);
+    size_t j = 0;
+    double dmax = -1.0;
+    for (size_t i = 0; i < n; i++) {
+        double dx = x[i] - tx, dy = y[i] - ty, d = dx * dx + dy * dy;
+        if (d > dmax) dmax = d, j = i;
+    }
+    *d2 = dmax;
+    return j;
+}
+
 aeroserv__pts_check aeroserv__points_check(const double *x, const double *y, size_t n,
                                            size_t *bad)
 {
@@ -24,13 +37,8 @@ aeroserv__pts_check aeroserv__points_check(const double *x, const double *y, siz
         *bad = i;
         if (x[i] == x[i - 1] && y[i] == y[i - 1]) return AEROSERV__PTS_DUPLICATE;
     }
-    double tx = 0.5 * (x[0] + x[n - 1]), ty = 0.5 * (y[0] + y[n - 1]);
-    size_t j = 0;
-    double dmax = -1.0;
-    for (size_t i = 0; i < n; i++) {
-        double dx = x[i] - tx, dy = y[i] - ty, d = dx * dx + dy * dy;
-        if (d > dmax) dmax = d, j = i;
-    }
+    double dmax;
+    const size_t j = aeroserv__points_farthest(x, y, n, &dmax);
     *bad = j;
     if (j == 0 || j == n - 1 || !(dmax > 0.0)) return AEROSERV__PTS_NO_LE;
     *bad = 0;

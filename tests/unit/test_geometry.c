@@ -704,6 +704,23 @@ static void test_bad_files(void **state)
     aeroserv_airfoil_destroy(af);
 }
 
+/* A fuzzer's input (fuzz.selig): the farthest point from the trailing edge is tied between
+ * an interior point and an end point, and the clockwise list is reversed before the section
+ * is built. The check accepts the interior one; the builder must take the same point, not
+ * the end point: it read s[-1] there and refused the points as degenerate. */
+static void test_farthest_point_tie(void **state)
+{
+    (void)state;
+    const double x[] = {6.0, 0.0, 1.9962, 1.0, 0.0}, y[] = {0.1, 72.0, 0.0872, 0.1, 72.0};
+    aeroserv_airfoil *af = NULL;
+    aeroserv_status st = aeroserv_airfoil_create_from_points(x, y, 5, NULL, &af);
+    assert_int_equal(st, AEROSERV_OK);
+    aeroserv_airfoil_info info;
+    assert_int_equal(aeroserv_airfoil_get_info(af, &info), AEROSERV_OK);
+    assert_true(isfinite(info.max_thickness) && info.max_thickness > 0);
+    aeroserv_airfoil_destroy(af);
+}
+
 static int g_log_calls;
 static void count_log(void *user, aeroserv_log_level level, const char *message)
 {
@@ -784,6 +801,7 @@ int main(void)
         cmocka_unit_test(test_points_normalised),
         cmocka_unit_test(test_lednicer),
         cmocka_unit_test(test_bad_files),
+        cmocka_unit_test(test_farthest_point_tie),
         cmocka_unit_test(test_bad_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
