@@ -21,7 +21,8 @@ does with one accelerometer. Both commands go through the same clamp (beta_max) 
 
 --quick runs a coarse mesh and 60 samples (seconds; the test suite's run); the default, the
 demo case as it is (200 samples on the 4 096-node mesh; about seven minutes on one core for
-the three runs at the case's former 8 flow steps per sample, more at its 16). Prints each law's verdict and the plot's path.
+the three runs at the case's former 8 flow steps per sample, more at its 16). Prints each
+law's verdict and the plot's path.
 
 What it shows on the demo case (measured, docs/python.md): neither law suppresses this
 flutter. The open loop ends in a 20.1-degree limit cycle; the adaptive LQ in 18.9 degrees

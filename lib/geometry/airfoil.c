@@ -530,8 +530,7 @@ static aeroserv_status build_points(aeroserv_airfoil *af, const double *x0, cons
     /* the provisional leading edge is the farthest point the check accepted (an interior
      * one), found in the order the check saw: searched again in the reversed order, a tie
      * could pick an end point (a fuzzer's input, tests/unit/test_geometry.c) */
-    double dmax;
-    const size_t j0 = aeroserv__points_farthest(x0, y0, n, &dmax);
+    const size_t j0 = aeroserv__points_farthest(x0, y0, n, NULL);
     const size_t jle = area < 0.0 ? n - 1 - j0 : j0;
     /* exact mirror symmetry of the data about y = 0 */
     int sym = (n % 2 == 1) && jle == n / 2 && y[jle] == 0.0;

@@ -50,7 +50,7 @@ typedef enum aeroserv__pts_check {
 #define AEROSERV__COORD_MAX 1e100
 
 /* The index of the point farthest from the trailing edge (the mean of the end points), the
- * first of equals in the given order; *d2 its squared distance. */
+ * first of equals in the given order; *d2 its squared distance (d2 may be NULL). */
 size_t aeroserv__points_farthest(const double *x, const double *y, size_t n, double *d2);
 
 /* Validate n points in Selig order; *bad gets the offending index (n for PTS_FEW). */

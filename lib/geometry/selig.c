@@ -18,7 +18,7 @@ size_t aeroserv__points_farthest(const double *x, const double *y, size_t n, dou
         double dx = x[i] - tx, dy = y[i] - ty, d = dx * dx + dy * dy;
         if (d > dmax) dmax = d, j = i;
     }
-    *d2 = dmax;
+    if (d2) *d2 = dmax;
     return j;
 }
 
