@@ -28,7 +28,7 @@ typedef struct cl_cfg {
     double dt;                     /* flow step */
     double dt_stable;              /* explicit stable step of the steady flow */
     long nps, samples;
-    int dual, max_inner, dual_scheme, dual_passes, dual_start;
+    int dual, max_inner, dual_scheme, dual_passes, dual_start, dual_halvings;
     double orders, dual_cfl;
     int compare;
     aeroserv_adaptive_params ap;   /* without the handles */
@@ -58,6 +58,7 @@ typedef struct cl_result {
     long inner_total;
     long unconverged;              /* dual steps whose inner iterations stopped at the cap */
     long spring_unconverged;       /* grid moves whose flap-spring solve stopped at its cap */
+    long halved;                   /* dual steps (or halves) at the cap redone as two halves */
     double wall_s;
     long restart_step;             /* flow steps restored from the checkpoint; -1: a fresh start */
     aeroserv_adaptive_envelope env; /* the pitch envelope and verdict of the record */
@@ -219,6 +220,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     cp.dual_cfl = g->dual_cfl;
     cp.dual_passes = g->dual_passes;
     cp.dual_start = g->dual_start;
+    cp.dual_halvings = g->dual_halvings;
     cp.checkpoint_path = ck->write;
     cp.checkpoint_every = ck->write ? g->checkpoint_every : 0;
     cp.log = log_cb;
@@ -292,6 +294,7 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     r->inner_total = res.inner_total;
     r->unconverged = res.unconverged;
     r->spring_unconverged = res.spring_unconverged;
+    r->halved = res.halved;
     r->env = res.envelope;
     r->loads = res.loads;
     for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
@@ -525,14 +528,14 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
     ADD("aeroserv closedloop: %s\n", app_string(c, "case", "name"));
     setup_lines(sum, cap, len, c, g);
     if (g->dual)
-        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
-            "steps stopped at the cap unconverged\n",
-            dual_name(g), r->nw ? (double)r->inner_total / (double)r->nw : 0.0, g->max_inner, g->orders,
-            r->unconverged, r->nw);
+        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld redone "
+            "as two halves (at most %d deep); %ld of %ld steps stopped at the cap unconverged\n",
+            dual_name(g), r->nw ? (double)r->inner_total / (double)r->nw : 0.0, g->max_inner, g->orders, r->halved,
+            g->dual_halvings, r->unconverged, r->nw);
     if (g->dual && op)
-        ADD("  dual time      open loop: %.1f inner iterations per step on average; %ld of %ld steps stopped at the "
-            "cap unconverged\n",
-            op->nw ? (double)op->inner_total / (double)op->nw : 0.0, op->unconverged, op->nw);
+        ADD("  dual time      open loop: %.1f inner iterations per step on average; %ld redone as two halves; %ld "
+            "of %ld steps stopped at the cap unconverged\n",
+            op->nw ? (double)op->inner_total / (double)op->nw : 0.0, op->halved, op->unconverged, op->nw);
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
         "sample %ld\n",
         g->ap.n_modes, g->ap.lambda, g->ap.r_u, g->ap.learning_samples, g->ap.random_amplitude / DEG, g->ap.seed,
@@ -594,7 +597,7 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
 
 static int verdict_of(const aeroserv_closedloop_member *m) { return m->failed ? CL_FAILED : m->envelope.verdict; }
 
-#define CL_SEED_HEAD 12            /* doubles before the envelope in a message */
+#define CL_SEED_HEAD 13            /* doubles before the envelope in a message */
 #define CL_TAG_SEED 31
 
 /* A member as doubles (a message between ranks of the same machine kind). */
@@ -606,7 +609,7 @@ static double *member_pack(const aeroserv_closedloop_member *e, size_t *bytes)
     const aeroserv_adaptive_envelope *v = &e->envelope;
     const double head[CL_SEED_HEAD] = {(double)e->seed, e->failed, v->before, v->first_after, v->last, v->t_half,
                                        v->beta_peak, (double)e->unconverged, (double)e->steps,
-                                       (double)e->inner_total, e->wall_s, (double)v->verdict};
+                                       (double)e->inner_total, e->wall_s, (double)v->verdict, (double)e->halved};
     memcpy(b, head, sizeof head);
     if (e->n_periods) memcpy(b + CL_SEED_HEAD, e->period_max, (size_t)e->n_periods * sizeof *b);
     *bytes = n * sizeof *b;
@@ -633,6 +636,7 @@ static int member_unpack(const void *buf, size_t bytes, aeroserv_closedloop_memb
     e->inner_total = (long)b[9];
     e->wall_s = b[10];
     e->envelope.verdict = (int)b[11];
+    e->halved = (long)b[12];
     e->n_periods = (long)(bytes / sizeof(double) - CL_SEED_HEAD);
     e->period_max = b + CL_SEED_HEAD;
     return 0;
@@ -655,14 +659,14 @@ static int write_ensemble_runs(const char *dir, const aeroserv_closedloop_ensemb
     out_file f;
     if (!out_open(&f, dir, "ensemble_runs.csv")) return -1;
     fprintf(f.f, "seed,verdict,before_deg,first_period_after_deg,last_period_deg,t_half_periods,beta_peak_deg,"
-                 "unconverged_steps,steps,inner_per_step,wall_s\n");
+                 "unconverged_steps,steps,inner_per_step,wall_s,halved_steps\n");
     for (long i = 0; i < aeroserv_closedloop_ensemble_get_member_count(ens); i++) {
         aeroserv_closedloop_member m = {.struct_size = sizeof m};
         aeroserv_closedloop_ensemble_get_member(ens, i, &m);
         const aeroserv_adaptive_envelope *v = &m.envelope;
-        fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f\n", m.seed, verdict_short(verdict_of(&m)),
+        fprintf(f.f, "%ld,%s,%.8g,%.8g,%.8g,%.6g,%.8g,%ld,%ld,%.4g,%.3f,%ld\n", m.seed, verdict_short(verdict_of(&m)),
                 v->before / DEG, v->first_after / DEG, v->last / DEG, v->t_half, v->beta_peak / DEG, m.unconverged,
-                m.steps, m.steps ? (double)m.inner_total / (double)m.steps : 0.0, m.wall_s);
+                m.steps, m.steps ? (double)m.inner_total / (double)m.steps : 0.0, m.wall_s, m.halved);
     }
     return out_close(&f);
 }
@@ -734,8 +738,9 @@ static void seed_line(const aeroserv_closedloop_member *e)
 {
     char th[48] = "";
     if (e->envelope.t_half >= 0) snprintf(th, sizeof th, ", halved after %.2f periods", e->envelope.t_half);
-    printf("  seed %-6ld %-15s last period %8.4f deg%s; %ld of %ld steps unconverged; %.1f s\n", e->seed,
-           verdict_short(verdict_of(e)), e->envelope.last / DEG, th, e->unconverged, e->steps, e->wall_s);
+    printf("  seed %-6ld %-15s last period %8.4f deg%s; %ld halved, %ld of %ld steps unconverged; %.1f s\n",
+           e->seed, verdict_short(verdict_of(e)), e->envelope.last / DEG, th, e->halved, e->unconverged, e->steps,
+           e->wall_s);
     fflush(stdout);
 }
 
@@ -863,10 +868,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
         s0 + n - 1, size > 1 ? " over MPI ranks" : "");
     setup_lines(sum, cap, len, c, g);
     if (g->dual)
-        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld of %ld "
-            "steps stopped at the cap unconverged (all seeds)\n",
+        ADD("  dual time      %s, %.1f inner iterations per step on average (at most %d, %g orders); %ld redone "
+            "as two halves (at most %d deep); %ld of %ld steps stopped at the cap unconverged (all seeds)\n",
             dual_name(g), es.steps ? (double)es.inner_total / (double)es.steps : 0.0, g->max_inner, g->orders,
-            es.unconverged, es.steps);
+            es.halved, g->dual_halvings, es.unconverged, es.steps);
     ADD("  runs           %.1f s of runs in all\n", es.wall_s);
     ADD("  verdicts       %ld suppressed, %ld not suppressed, %ld undecided, %ld failed (of %ld)\n", es.suppressed,
         es.not_suppressed, es.undecided, es.failed, n);
@@ -878,10 +883,10 @@ static int run_ensemble(const app_options *o, const aeroserv_case *c, cl_cfg *g,
     stat_line(sum, cap, len, "last / first period after", es.last_over_first, 1);
     stat_line(sum, cap, len, "time to halve (periods)", es.t_half, 1);
     if (g->compare)
-        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s; %ld of %ld steps "
-            "stopped at the cap unconverged\n",
+        ADD("  open loop      before %.4f, first period after %.4f, last period %.4f deg: %s; %ld redone as two "
+            "halves; %ld of %ld steps stopped at the cap unconverged\n",
             open.envelope.before / DEG, open.envelope.first_after / DEG, open.envelope.last / DEG,
-            verdict_text(verdict_of(&open)), open.unconverged, open.steps);
+            verdict_text(verdict_of(&open)), open.halved, open.unconverged, open.steps);
     if (out_write_text(dir, "summary.txt", sum) != 0) goto out;
     if (!o->quiet) {
         fputs(sum, stdout);
@@ -941,6 +946,7 @@ int cmd_closedloop(const app_options *o)
         g.dual_cfl = clp.dual_cfl;
         g.dual_passes = clp.dual_passes;
         g.dual_start = clp.dual_start;
+        g.dual_halvings = clp.dual_halvings;
     }
     aeroserv_case_get_bool(c, "control", "compare_open_loop", &g.compare);
     {

@@ -288,10 +288,10 @@ int cmd_forced(const app_options *o)
         dt_stable, cycles, total);
     if (dual)
         ADD("  scheme         dual time (BDF2, %s), %.1f inner iterations per step on average (at most %d, %g "
-            "orders); %ld of %ld steps stopped at the cap unconverged\n",
+            "orders); %ld redone as two halves; %ld of %ld steps stopped at the cap unconverged\n",
             fp.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
             (double)aeroserv_forced_get_inner_total(run) / (double)total, fp.dual_max_inner, fp.dual_orders,
-            unconverged, total);
+            aeroserv_forced_get_halved(run), unconverged, total);
     else
         ADD("  scheme         explicit five-stage Runge-Kutta (the paper's)\n");
     if (start_steady)

@@ -125,6 +125,7 @@ int ol_run_exec(ol_run *r)
     r->step0 = 0;
     r->inner_total = 0;
     r->unconverged = 0;
+    r->halved = 0;
     r->inner_last = 0;
     r->classified = 0;
     r->unstable = 0;
@@ -191,6 +192,7 @@ int ol_run_exec(ol_run *r)
     if (aeroserv_openloop_get_result(ol, &res) == AEROSERV_OK) {
         r->inner_total = res.inner_total;
         r->unconverged = res.unconverged;
+        r->halved = res.halved;
         r->classified = res.classified;
         r->kind = res.kind;
         r->dom = res.dominant;
@@ -456,10 +458,10 @@ int cmd_openloop(const app_options *o)
         run.spp, run.dt_stable, run.periods, run.total);
     if (cfg.dual)
         ADD("  scheme         dual time (BDF2, %s), %.1f inner iterations per step on average (at most %d, %g "
-            "orders); %ld of %ld steps stopped at the cap unconverged\n",
+            "orders); %ld redone as two halves; %ld of %ld steps stopped at the cap unconverged\n",
             cfg.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
             run.rows > 1 ? (double)run.inner_total / (double)(run.rows - 1) : 0.0, cfg.max_inner, cfg.orders,
-            run.unconverged, run.rows > 1 ? (long)run.rows - 1 : 0L);
+            run.halved, run.unconverged, run.rows > 1 ? (long)run.rows - 1 : 0L);
     else
         ADD("  scheme         explicit five-stage Runge-Kutta, flow and structure in the same stages (the paper's)\n");
     if (run.restart_path)

@@ -64,6 +64,7 @@ typedef struct ol_run {
     size_t rows;                  /* history rows: step 0 .. the last step done */
     long inner_total;
     long unconverged;             /* dual steps whose inner iterations stopped at the cap */
+    long halved;                  /* dual steps (or halves) at the cap redone as two halves */
     long spring_unconverged;      /* grid moves whose flap-spring solve stopped at its cap */
     int inner_last;
     aeroserv_status status;       /* AEROSERV_OK, or the failure that stopped the run */

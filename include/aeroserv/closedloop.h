@@ -69,6 +69,11 @@ typedef struct aeroserv_closedloop_params {
     const char **error_field;
     int dual_start;                            /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
                                                     default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
+    /** dual: a step that stops at dual_max_inner short of dual_orders is not taken but redone
+     *  as two half steps, this deep at most, 0..4 (default 3; 0: the step is kept, as before);
+     *  aeroserv_coupled_params.dual_halvings, docs/theory.md §7.7. The sampling, the filter and
+     *  the controller do not see it. @since 0.3 */
+    int dual_halvings;
 } aeroserv_closedloop_params;
 
 /** @brief What the run did so far. */
@@ -83,6 +88,8 @@ typedef struct aeroserv_closedloop_result {
     long spring_unconverged;             /**< grid moves whose flap-spring solve stopped at its cap (this process) */
     aeroserv_adaptive_envelope envelope; /**< the pitch envelope and verdict of the record */
     aeroserv_adaptive_loads loads;       /**< what the actuator delivered */
+    long halved;                         /**< dual: steps (or halves) that stopped at the cap and were redone as
+                                              two halves (dual_halvings; this process) @since 0.3 */
 } aeroserv_closedloop_result;
 
 /** @brief Called by aeroserv_closedloop_run() after every step; non-zero stops the run. */
@@ -219,6 +226,8 @@ typedef struct aeroserv_closedloop_member {
     long n_periods;                      /**< entries of period_max */
     const double *period_max;            /**< max |alpha| per pitch period (aeroserv_adaptive_get_period_envelope()),
                                               rad; copied by add; from get_member, owned by the ensemble */
+    long halved;                         /**< dual time: steps (or halves) at the inner cap redone as two halves
+                                              (aeroserv_closedloop_result.halved) @since 0.3 */
 } aeroserv_closedloop_member;
 
 /** @brief The figures over an ensemble's members (aeroserv_closedloop_ensemble_get_summary()). */
@@ -239,6 +248,8 @@ typedef struct aeroserv_closedloop_ensemble_summary {
     aeroserv_closedloop_stat last;            /**< envelope.last, rad */
     aeroserv_closedloop_stat last_over_first; /**< envelope.last / envelope.first_after */
     aeroserv_closedloop_stat t_half;          /**< envelope.t_half, pitch periods, over the runs that halved */
+    long halved;               /**< steps (or halves) at the inner cap redone as two halves, summed over all runs
+                                    @since 0.3 */
 } aeroserv_closedloop_ensemble_summary;
 
 /** @brief Opaque ensemble of closed-loop runs. */

@@ -74,6 +74,14 @@ typedef struct aeroserv_coupled_params {
      *  AEROSERV_DUAL_START_EXTRAPOLATED; AEROSERV_DUAL_START_PREVIOUS: w^n, as before 0.3's
      *  predictor); docs/theory.md §7.4. @since 0.3 */
     int dual_start;
+    /** dual: a step whose inner iterations stop at dual_max_inner without their orders is
+     *  not taken but done again as two half steps (variable-step BDF2 in flow and structure),
+     *  and a half that stops there again as two quarters, this many times deep at most,
+     *  0..4 (default 3; 0: the capped step is kept, on its iterate of least residual, as
+     *  before 0.3's halving). Only a (sub)step at the deepest level can end at the cap; the
+     *  steps so redone are counted (aeroserv_coupled_get_halved); docs/theory.md §7.7.
+     *  @since 0.3 */
+    int dual_halvings;
 } aeroserv_coupled_params;
 
 /** @brief What the last step did. */
@@ -85,8 +93,14 @@ typedef struct aeroserv_coupled_report {
 } aeroserv_coupled_report;
 
 /** @brief Dual-time steps since create whose inner iterations stopped at dual_max_inner
- *         without the asked residual drop (0 for the explicit scheme). @since 0.3 */
+ *         without the asked residual drop in a (sub)step that was kept: with dual_halvings
+ *         > 0, one at the deepest halving (0 for the explicit scheme). @since 0.3 */
 AEROSERV_API long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c);
+
+/** @brief Dual-time steps (or halves of steps) since create that stopped at dual_max_inner,
+ *         were not taken and were done again as two halves (dual_halvings; 0 for the
+ *         explicit scheme). Not kept by a checkpoint. @since 0.3 */
+AEROSERV_API long aeroserv_coupled_get_halved(const aeroserv_coupled *c);
 
 /** @brief Dual-time grid moves since create whose flap-spring solve (to 1e-10, at most
  *         100 000 SOR sweeps) stopped at its cap; the grid of its last sweep is used, and a
@@ -169,11 +183,15 @@ AEROSERV_API aeroserv_status aeroserv_coupled_set_servo(aeroserv_coupled *c, con
                                                         const double next[2]);
 
 /**
- * @brief One coupled time step.
+ * @brief One coupled time step. Dual time: a step whose inner iterations stop at
+ *        dual_max_inner is done again as two halves (dual_halvings, docs/theory.md §7.7).
  * @param[in,out] c handle.
  * @return AEROSERV_OK; a flow failure (AEROSERV_ERR_NONPHYSICAL ... with the flow's message,
- *         the flow and structure kept at the step's start); a deformer failure
- *         (AEROSERV_ERR_BAD_MESH: the motion folds the grid).
+ *         the flow and structure kept at the step's start, or, where halves of the step
+ *         were taken before a later half failed, at the end of the last half taken; the
+ *         next step then returns AEROSERV_ERR_STATE until aeroserv_coupled_set_state() or
+ *         a checkpoint read); a deformer
+ *         failure (AEROSERV_ERR_BAD_MESH: the motion folds the grid).
  * @since 0.1
  */
 AEROSERV_API aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c);

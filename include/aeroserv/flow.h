@@ -261,6 +261,17 @@ enum aeroserv_dual_start {
     AEROSERV_DUAL_START_EXTRAPOLATED = 1
 };
 
+/** @brief What a dual-time step that reaches max_inner unconverged does (docs/theory.md §7.7).
+ *  @since 0.3 */
+enum aeroserv_dual_on_cap {
+    /** The step is taken, ending on its iterate of least residual, and reported unconverged. */
+    AEROSERV_DUAL_CAP_KEEP = 0,
+    /** The step is not taken: the flow (state, grid, time levels) is as before the call and
+     *  aeroserv_flow_step_dual() returns AEROSERV_ERR_NOT_CONVERGED, for the caller to redo
+     *  the interval in smaller steps (the coupled system's dual_halvings). */
+    AEROSERV_DUAL_CAP_UNDO = 1
+};
+
 /** @brief Options of aeroserv_flow_step_dual(). Initialise with aeroserv_flow_dual_opts_init(). */
 typedef struct aeroserv_flow_dual_opts {
     size_t struct_size;      /**< set by dual_opts_init */
@@ -296,6 +307,9 @@ typedef struct aeroserv_flow_dual_opts {
      *  cannot converge and stops at max_inner. 0 = off (orders alone), >= 0 (default 1).
      *  Such a step is reported converged, with the orders it reached. @since 0.3 */
     double floor;
+    /** What a step that stops at max_inner without its orders does: enum
+     *  aeroserv_dual_on_cap (default AEROSERV_DUAL_CAP_KEEP). @since 0.3 */
+    int on_cap;
 } aeroserv_flow_dual_opts;
 
 /** @brief What one dual-time step did. */
@@ -303,7 +317,9 @@ typedef struct aeroserv_flow_dual_report {
     int inner;               /**< pseudo-time iterations done (with those of attempts restarted at a ten times smaller pseudo-time CFL number after a non-physical inner state, up to three restarts) */
     double orders;           /**< residual drop reached, orders of magnitude */
     int converged;           /**< 1 if the drop asked for was reached */
-    int order;               /**< time order of the step: 1 (first step, BDF1) or 2 (BDF2) */
+    int order;               /**< time order of the step: 1 (BDF1: the first step, or one more than
+                                  1 + sqrt 2 times the previous) or 2 (BDF2, of variable step where
+                                  the previous step had another size) */
 } aeroserv_flow_dual_report;
 
 /** @brief GMRES iterations of the Newton-Krylov scheme since the flow was created (steady
@@ -328,13 +344,16 @@ AEROSERV_API void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o);
  * at the new time level. The grid fluxes are the BDF2 combination of the areas swept over
  * this and the previous step, so uniform flow stays uniform on any moving grid.
  * @param[in,out] flow the flow.
- * @param[in] dt   physical time step, > 0; it may differ from the previous one only at the
- *                 cost of first order for that step (the step is then BDF1).
+ * @param[in] dt   physical time step, > 0; where it differs from the previous one the step
+ *                 is variable-step BDF2 (docs/theory.md §7.7), BDF1 if it is more than
+ *                 1 + sqrt 2 times the previous.
  * @param[in] motion, user  grid motion (may be NULL for a fixed grid).
  * @param[in] opts inner-iteration options (NULL = defaults).
  * @param[out] report what the step did (may be NULL).
  * @return AEROSERV_OK (also when the inner iterations stopped at max_inner without the
- *         asked drop: see report->converged); AEROSERV_ERR_INVALID_ARG;
+ *         asked drop: see report->converged); AEROSERV_ERR_NOT_CONVERGED (only with
+ *         opts->on_cap = AEROSERV_DUAL_CAP_UNDO: the step stopped at max_inner and was not
+ *         taken, the flow as before the call, report filled); AEROSERV_ERR_INVALID_ARG;
  *         AEROSERV_ERR_NONPHYSICAL or AEROSERV_ERR_BAD_MESH (state and grid of the step's
  *         start restored); a failure of @p motion.
  * @since 0.1

@@ -66,6 +66,9 @@ typedef struct aeroserv_forced_params {
     const char **error_field;      /**< optional: the refused member's name (see aeroserv_case_key_of) */
     int dual_start;                /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
                                         default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
+    int dual_halvings;             /**< dual: a step that stops at dual_max_inner short of dual_orders is redone
+                                        as two half steps (variable-step BDF2), this deep at most, 0..4 (default 3;
+                                        0: the step is kept); docs/theory.md §7.7 @since 0.3 */
 } aeroserv_forced_params;
 
 /** @brief One row of the history: the motion and the loads after a step. */
@@ -156,6 +159,10 @@ AEROSERV_API double aeroserv_forced_get_stable_dt(const aeroserv_forced *r);
 AEROSERV_API long aeroserv_forced_get_inner_total(const aeroserv_forced *r);
 /** @brief Dual time: steps that stopped at dual_max_inner short of dual_orders. @since 0.3 */
 AEROSERV_API long aeroserv_forced_get_unconverged(const aeroserv_forced *r);
+
+/** @brief Dual-time steps (or halves) that stopped at the inner cap and were redone as two
+ *         halves (dual_halvings). @param[in] r run (NULL: 0). @since 0.3 */
+AEROSERV_API long aeroserv_forced_get_halved(const aeroserv_forced *r);
 /** @brief Dual time: grid moves whose flap-spring solve (1e-10, at most 100 000 sweeps) stopped at
  *  its cap (the last sweep's grid is used). @since 0.3 */
 AEROSERV_API long aeroserv_forced_get_spring_unconverged(const aeroserv_forced *r);

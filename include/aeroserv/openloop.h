@@ -56,6 +56,10 @@ typedef struct aeroserv_openloop_params {
     size_t error_text_size;          /**< its size */
     int dual_start;                  /**< dual: where each step's inner iterations start, enum aeroserv_dual_start (flow.h;
                                           default AEROSERV_DUAL_START_EXTRAPOLATED; docs/theory.md §7.4) @since 0.3 */
+    int dual_halvings;               /**< dual: a step that stops at dual_max_inner short of dual_orders is
+                                          redone as two half steps, this deep at most, 0..4 (default 3; 0: the
+                                          step is kept); aeroserv_coupled_params.dual_halvings,
+                                          docs/theory.md §7.7 @since 0.3 */
 } aeroserv_openloop_params;
 
 /** @brief One row of the history: the state after a step (row 0: the initial state). */
@@ -109,6 +113,8 @@ typedef struct aeroserv_openloop_result {
                                              unstable, @ref unstable is 1. 0: the breakdown says nothing about
                                              stability and @ref unstable is -1 (what aeroserv_flutter_search_feed()
                                              takes as a failed run) (since 0.3) */
+    long halved;                        /**< dual: steps (or halves) that stopped at the cap and were redone as
+                                             two halves (dual_halvings; this process) (since 0.3) */
 } aeroserv_openloop_result;
 
 /** @brief Called by aeroserv_openloop_run() after every step; non-zero stops the run. */

@@ -30,6 +30,9 @@
 #define AEROSERV__DUAL_MAX_INNER 30
 #define AEROSERV__DUAL_ORDERS 4
 #define AEROSERV__DUAL_SCHEME AEROSERV_STEADY_NEWTON
+/* A step at the cap is redone as two halves, up to three times deep (docs/theory.md §7.7) */
+#define AEROSERV__DUAL_HALVINGS 3
+#define AEROSERV__MAX_HALVINGS 4 /* dual_halvings at most */
 
 /* Threads a handle uses when its parameters say 0: one, unless the environment variable
  * OMP_NUM_THREADS is set (then OpenMP's number). 1 in a build without OpenMP. */

@@ -46,6 +46,7 @@ void aeroserv_closedloop_params_init(aeroserv_closedloop_params *p)
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
     p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
+    p->dual_halvings = AEROSERV__DUAL_HALVINGS;
 }
 
 aeroserv_status aeroserv_closedloop_choose_steps(int scheme, long steps_per_sample, double t_e, double dt_stable,
@@ -136,7 +137,8 @@ aeroserv_status aeroserv_closedloop_create(const aeroserv_closedloop_params *p, 
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     const char *field = NULL;
     const aeroserv__coupled_run run = {p->scheme,   r->dt,          p->dual_max_inner, p->dual_orders, p->dual_scheme,
-                                       p->dual_cfl, p->dual_passes, p->log,            p->log_user, p->dual_start};
+                                       p->dual_cfl, p->dual_passes, p->log,            p->log_user, p->dual_start,
+                                       p->dual_halvings};
     st = aeroserv__coupled_create_about(p->flow, p->structure, p->deformer, &run, err, sizeof err, &field, &r->cpl);
     if (st != AEROSERV_OK) {
         st = aeroserv__fail_field(&e, st, field, "%s", err[0] ? err : aeroserv_strerror(st));
@@ -273,6 +275,8 @@ aeroserv_status aeroserv_closedloop_get_result(const aeroserv_closedloop *r, aer
     x.restart_step = r->restart_step;
     x.inner_total = r->inner_total;
     x.unconverged = unconverged_of(r);
+    if (res->struct_size >= offsetof(aeroserv_closedloop_result, halved) + sizeof x.halved)
+        x.halved = aeroserv_coupled_get_halved(r->cpl);
     x.spring_unconverged = aeroserv_coupled_get_spring_unconverged(r->cpl);
     x.envelope.struct_size = sizeof x.envelope;
     aeroserv_adaptive_get_envelope(r->ad, &x.envelope);

@@ -117,6 +117,7 @@ aeroserv_status aeroserv_closedloop_ensemble_add_run(aeroserv_closedloop_ensembl
     m.steps = res.steps;
     m.inner_total = res.inner_total;
     m.unconverged = res.unconverged;
+    m.halved = res.halved;
     m.wall_s = wall_s;
     m.n_periods = np;
     m.period_max = per;
@@ -173,6 +174,7 @@ aeroserv_status aeroserv_closedloop_ensemble_get_summary(const aeroserv_closedlo
         s.steps += m->steps;
         s.inner_total += m->inner_total;
         s.unconverged += m->unconverged;
+        s.halved += m->halved;
         s.wall_s += m->wall_s;
         if (m->failed) {
             s.failed++;

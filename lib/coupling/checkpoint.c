@@ -94,7 +94,7 @@ static void write_section(unsigned char **pp, int s, const aeroserv_coupled *c, 
         aeroserv__w_arr(&w, c->xs0, 6);
         aeroserv__w_arr(&w, c->xsk, 6);
         aeroserv__w_arr(&w, c->xsm1, 6);
-        aeroserv__w_i64(&w, c->have_prev);
+        aeroserv__w_i64(&w, c->prev_level);
         aeroserv__w_f64(&w, c->beta0);
         aeroserv__w_f64(&w, c->beta1);
         aeroserv__w_i64(&w, c->nstep);
@@ -285,6 +285,13 @@ static aeroserv_status parse_file(aeroserv__err *e, const char *path, const unsi
     if (get_u64(cf->sec[S_STRC]) != s->ndof)
         BAD("%s: section 'STRC' holds %llu degrees of freedom, the header %llu", path,
             (unsigned long long)get_u64(cf->sec[S_STRC]), (unsigned long long)s->ndof);
+    {
+        /* the previous structural level: 0 none, k >= 1 dt / 2^(k-1) back (docs/checkpoint.md) */
+        const uint64_t lev = get_u64(cf->sec[S_STRC] + 8 * (1 + 4 * 6));
+        if (lev > 1 + AEROSERV__MAX_HALVINGS)
+            BAD("%s: section 'STRC': previous structural level %llu, at most %d", path, (unsigned long long)lev,
+                1 + AEROSERV__MAX_HALVINGS);
+    }
     return AEROSERV_OK;
 }
 
@@ -314,7 +321,8 @@ static void restore(aeroserv_coupled *c, const ckp_file *cf, void *user_blob)
     aeroserv__r_arr(&r, c->xs0, 6);
     aeroserv__r_arr(&r, c->xsk, 6);
     aeroserv__r_arr(&r, c->xsm1, 6);
-    c->have_prev = (int)aeroserv__r_i64(&r);
+    c->prev_level = (int)aeroserv__r_i64(&r);
+    c->broken = 0;
     c->beta0 = aeroserv__r_f64(&r);
     c->beta1 = aeroserv__r_f64(&r);
     c->nstep = (long)aeroserv__r_i64(&r);

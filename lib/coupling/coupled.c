@@ -25,9 +25,12 @@ void aeroserv_coupled_params_init(aeroserv_coupled_params *p)
     p->dual_cfl = 1000.0;
     p->dual_passes = 1;
     p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
+    p->dual_halvings = AEROSERV__DUAL_HALVINGS;
 }
 
 long aeroserv_coupled_get_unconverged(const aeroserv_coupled *c) { return c ? c->unconverged : 0; }
+
+long aeroserv_coupled_get_halved(const aeroserv_coupled *c) { return c ? c->halved : 0; }
 
 long aeroserv_coupled_get_spring_unconverged(const aeroserv_coupled *c) { return c ? c->spring_unconverged : 0; }
 
@@ -125,6 +128,12 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
                                   p->dual_start);
         goto fail;
     }
+    if (p->dual_halvings < 0 || p->dual_halvings > AEROSERV__MAX_HALVINGS) {
+        st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dual_halvings",
+                                  "coupled: dual_halvings = %d: out of range (0 to %d)", p->dual_halvings,
+                                  AEROSERV__MAX_HALVINGS);
+        goto fail;
+    }
     if (p->dual_passes < 1 || p->dual_passes > 8) {
         st = aeroserv__fail_field(&e, AEROSERV_ERR_OUT_OF_RANGE, "dual_passes",
                                   "coupled: dual_passes = %d: out of range (1 to 8)", p->dual_passes);
@@ -200,6 +209,8 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
     c->dual_cfl = p->dual_cfl;
     c->dual_passes = p->dual_passes;
     c->dual_start = p->dual_start;
+    c->dual_halvings = p->dual_halvings;
+    c->sb = 1.0;
     c->n = aeroserv_structure_get_ndof(c->st);
     c->nn = aeroserv_flow_get_n_nodes(p->flow);
     c->gx = aeroserv__malloc_array(2 * c->nn, sizeof(double));
@@ -234,7 +245,8 @@ aeroserv_status aeroserv_coupled_set_state(aeroserv_coupled *c, const double *q,
         c->xs[i] = q[i];
         c->xs[c->n + i] = qdot[i];
     }
-    c->have_prev = 0;
+    c->prev_level = 0;
+    c->broken = 0;
     aeroserv_flow *f = c->flow;
     aeroserv_status st = place(c, c->xs, c->beta1, c->gx, c->gy);
     if (st != AEROSERV_OK) return st;
@@ -247,7 +259,7 @@ aeroserv_status aeroserv_coupled_add_velocity(aeroserv_coupled *c, const double 
 {
     if (!c || !dqdot) return AEROSERV_ERR_INVALID_ARG;
     for (int i = 0; i < c->n; i++) c->xs[c->n + i] += dqdot[i];
-    c->have_prev = 0; /* the BDF2 history no longer holds */
+    c->prev_level = 0; /* the BDF2 history no longer holds */
     return AEROSERV_OK;
 }
 
@@ -328,28 +340,39 @@ static aeroserv_status dual_motion(void *user, int stage, double t, const aerose
         aeroserv_status st = bdf_solve(c, &sl, c->xsk);
         if (st != AEROSERV_OK) return st;
     }
-    return place(c, c->xsk, c->beta1, x, y);
+    /* a 2-DOF flap moves linearly from beta0 to beta1 over the step */
+    const double beta = c->sb == 1.0 ? c->beta1 : c->beta0 + c->sb * (c->beta1 - c->beta0);
+    return place(c, c->xsk, beta, x, y);
 }
 
-/* BDF step of the linear structure with the loads sl and the servo at t_{n+1}:
- * (c0 I - dt A) x = rhs, into out. */
+/* The (sub)step's size: (sb - sa) dt (dt itself for a whole step). */
+static double step_size(const aeroserv_coupled *c) { return (c->sb - c->sa) * c->dt; }
+
+/* BDF step of the linear structure with the loads sl and the servo at the (sub)step's end:
+ * (a I - h A) x = b x^n - c x^{n-1} + h g, into out. The coefficients are the flow's
+ * (variable-step BDF2 where the last step had another size, docs/theory.md §7.7). */
 static aeroserv_status bdf_solve(aeroserv_coupled *c, const aeroserv_structure_loads *sl, double *out)
 {
     int m = 2 * c->n;
     double A[36], g[6], e[6], col[6], rhs[6], sv[2];
     lapack_int piv[6];
     double zero[6] = {0, 0, 0, 0, 0, 0};
-    aeroserv_structure_get_derivative(c->st, zero, sl, servo_at(c, 1.0, sv), g); /* loads, servo at t_{n+1} */
-    const int bdf2 = c->have_prev;
-    const double c0 = bdf2 ? 1.5 : 1.0;
+    aeroserv_structure_get_derivative(c->st, zero, sl, servo_at(c, c->sb, sv), g); /* loads, servo at the end */
+    const double h = step_size(c);
+    double ca = 1.0, cb = 1.0, cc = 0.0;
+    if (c->prev_level > 0) {
+        const double r = h / ldexp(c->dt, 1 - c->prev_level); /* a power of two */
+        if (r == 1.0) ca = 1.5, cb = 2.0, cc = 0.5;
+        else if (r <= 1.0 + sqrt(2.0)) ca = (1.0 + 2.0 * r) / (1.0 + r), cb = 1.0 + r, cc = r * r / (1.0 + r);
+    }
     for (int j = 0; j < m; j++) {
         memset(e, 0, sizeof e);
         e[j] = 1.0;
         aeroserv_structure_get_derivative(c->st, e, NULL, NULL, col);
-        for (int i = 0; i < m; i++) A[i * m + j] = (i == j ? c0 : 0.0) - c->dt * col[i];
+        for (int i = 0; i < m; i++) A[i * m + j] = (i == j ? ca : 0.0) - h * col[i];
     }
     for (int i = 0; i < m; i++)
-        rhs[i] = (bdf2 ? 2.0 * c->xs[i] - 0.5 * c->xsm1[i] : c->xs[i]) + c->dt * g[i];
+        rhs[i] = (cc != 0 ? cb * c->xs[i] - cc * c->xsm1[i] : c->xs[i]) + h * g[i];
     lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, piv, rhs, 1);
     if (info != 0)
         return aeroserv__fail(&c->err, AEROSERV_ERR_LAPACK, "coupled: structural BDF solve failed (info %d)", (int)info);
@@ -357,21 +380,105 @@ static aeroserv_status bdf_solve(aeroserv_coupled *c, const aeroserv_structure_l
     return AEROSERV_OK;
 }
 
-/* BDF corrector: the step with the loads of t_{n+1}, the levels shifted. */
-static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure_loads *sl)
+/* BDF corrector: the (sub)step with the loads of its end, the levels shifted; depth: the
+ * halvings of the (sub)step. */
+static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure_loads *sl, int depth)
 {
     double x[6];
     aeroserv_status st = bdf_solve(c, sl, x);
     if (st != AEROSERV_OK) return st;
     memcpy(c->xsm1, c->xs, sizeof c->xs);
     memcpy(c->xs, x, (size_t)(2 * c->n) * sizeof(double));
-    c->have_prev = 1;
+    c->prev_level = 1 + depth;
     return AEROSERV_OK;
+}
+
+/* What the dual (sub)steps of one step did together. */
+typedef struct dual_tally {
+    int inner;       /* inner iterations, of the attempts redone too */
+    double orders;   /* the least drop of the (sub)steps taken */
+    int capped;      /* (sub)steps taken at the cap (the step counts once) */
+} dual_tally;
+
+/* One dual-time (sub)step over [sa, sb] of the step: the structure predicted, the flow's
+ * inner iterations on the predicted grid, the structure corrected. A (sub)step that stops at
+ * the inner cap is not taken while depth < dual_halvings (and keep is 0): the flow is put
+ * back and the interval is done as two halves (docs/theory.md §7.7). Should the first half
+ * break down (a non-physical state, a folded cell) before anything was taken, the interval
+ * is done once more as one step kept at the cap, as without the halving. */
+static aeroserv_status dual_substep(aeroserv_coupled *c, double sa, double sb, int depth, int keep, dual_tally *t)
+{
+    c->sa = sa;
+    c->sb = sb;
+    const double h = step_size(c);
+    memcpy(c->xsk, c->xs, sizeof c->xs);
+    aeroserv_status st;
+    aeroserv_structure_loads sl;
+    loads_of(c->flow, &sl);
+    if (aeroserv_structure_has_servo(c->st)) {
+        /* a servo may be stiff (omega_s dt >> 1), where the Taylor predictor below is
+         * unbounded: predict by the BDF step itself, the loads of now held */
+        st = bdf_solve(c, &sl, c->xsk);
+        if (st != AEROSERV_OK) return st;
+    } else {
+        /* predictor q + h q' + h^2/2 q'' with the loads of now */
+        double d[6];
+        aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
+        for (int i = 0; i < c->n; i++) {
+            c->xsk[i] = c->xs[i] + h * c->xs[c->n + i] + 0.5 * h * h * d[c->n + i];
+            c->xsk[c->n + i] = c->xs[c->n + i] + h * d[c->n + i];
+        }
+    }
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    o.max_inner = c->dual_max_inner;
+    o.orders = c->dual_orders;
+    o.scheme = c->dual_scheme;
+    o.cfl = c->dual_cfl;
+    o.passes = c->dual_passes;
+    o.start = c->dual_start;
+    o.on_cap = !keep && depth < c->dual_halvings ? AEROSERV_DUAL_CAP_UNDO : AEROSERV_DUAL_CAP_KEEP;
+    aeroserv_flow_dual_report r;
+    const double t0 = aeroserv_flow_get_time(c->flow);
+    st = aeroserv_flow_step_dual(c->flow, h, dual_motion, c, &o, &r);
+    t->inner += r.inner;
+    if (st == AEROSERV_ERR_NOT_CONVERGED && o.on_cap == AEROSERV_DUAL_CAP_UNDO) {
+        c->halved++;
+        aeroserv__log(&c->err, AEROSERV_LOG_DEBUG,
+                      "coupled: step %ld: [%g, %g] of the step stopped at %d inner iterations (%.2f orders): "
+                      "redone as two halves",
+                      c->nstep + 1, sa, sb, r.inner, r.orders);
+        const double mid = 0.5 * (sa + sb);
+        st = dual_substep(c, sa, mid, depth + 1, 0, t);
+        if ((st == AEROSERV_ERR_NONPHYSICAL || st == AEROSERV_ERR_BAD_MESH) && aeroserv_flow_get_time(c->flow) == t0) {
+            aeroserv__log(&c->err, AEROSERV_LOG_WARNING,
+                          "coupled: step %ld: the first half of [%g, %g] broke down (%s): the interval kept at the "
+                          "cap as one step",
+                          c->nstep + 1, sa, sb, c->err.text);
+            return dual_substep(c, sa, sb, depth, 1, t);
+        }
+        if (st != AEROSERV_OK) return st;
+        return dual_substep(c, mid, sb, depth + 1, 0, t);
+    }
+    if (st != AEROSERV_OK) {
+        if (c->err.text[0] == '\0' || c->err.status != st)
+            aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(c->flow));
+        return st;
+    }
+    if (!r.converged) t->capped++;
+    if (r.orders < t->orders) t->orders = r.orders;
+    loads_of(c->flow, &sl);
+    return bdf_correct(c, &sl, depth);
 }
 
 aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
 {
     if (!c) return AEROSERV_ERR_INVALID_ARG;
+    if (c->broken)
+        return aeroserv__fail(&c->err, AEROSERV_ERR_STATE,
+                              "coupled: step %ld failed after halves of it were taken (t = %g): set the state or "
+                              "read a checkpoint before stepping on",
+                              c->nstep + 1, aeroserv_flow_get_time(c->flow));
     int m = 2 * c->n;
     aeroserv_status st;
     memcpy(c->xs0, c->xs, sizeof c->xs);
@@ -388,44 +495,20 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         memcpy(c->xs, c->xsk, (size_t)m * sizeof(double));
     } else {
-        aeroserv_structure_loads sl;
-        loads_of(c->flow, &sl);
-        if (aeroserv_structure_has_servo(c->st)) {
-            /* a servo may be stiff (omega_s dt >> 1), where the Taylor predictor below is
-             * unbounded: predict by the BDF step itself, the loads of now held */
-            st = bdf_solve(c, &sl, c->xsk);
-            if (st != AEROSERV_OK) return st;
-        } else {
-            /* predictor q + dt q' + dt^2/2 q'' with the loads of now */
-            double d[6];
-            aeroserv_structure_get_derivative(c->st, c->xs, &sl, NULL, d);
-            for (int i = 0; i < c->n; i++) {
-                c->xsk[i] = c->xs[i] + c->dt * c->xs[c->n + i] + 0.5 * c->dt * c->dt * d[c->n + i];
-                c->xsk[c->n + i] = c->xs[c->n + i] + c->dt * d[c->n + i];
-            }
-        }
-        aeroserv_flow_dual_opts o;
-        aeroserv_flow_dual_opts_init(&o);
-        o.max_inner = c->dual_max_inner;
-        o.orders = c->dual_orders;
-        o.scheme = c->dual_scheme;
-        o.cfl = c->dual_cfl;
-        o.passes = c->dual_passes;
-        o.start = c->dual_start;
-        aeroserv_flow_dual_report r;
-        st = aeroserv_flow_step_dual(c->flow, c->dt, dual_motion, c, &o, &r);
+        dual_tally t = {0, HUGE_VAL, 0};
+        const double t0 = aeroserv_flow_get_time(c->flow);
+        st = dual_substep(c, 0.0, 1.0, 0, 0, &t);
+        c->sa = 0.0;
+        c->sb = 1.0;
         if (st != AEROSERV_OK) {
-            if (c->err.text[0] == '\0' || c->err.status != st)
-                aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(c->flow));
+            /* halves taken before the failure: the system is inside the step */
+            if (aeroserv_flow_get_time(c->flow) != t0) c->broken = 1;
             return st;
         }
-        c->rep.inner = r.inner;
-        c->rep.inner_orders = r.orders;
-        c->last_unconverged = !r.converged;
-        if (!r.converged) c->unconverged++;
-        loads_of(c->flow, &sl);
-        st = bdf_correct(c, &sl);
-        if (st != AEROSERV_OK) return st;
+        c->rep.inner = t.inner;
+        c->rep.inner_orders = t.orders;
+        c->last_unconverged = t.capped > 0;
+        if (t.capped > 0) c->unconverged++;
     }
     c->beta0 = c->beta1;
     memcpy(c->sv0, c->sv1, sizeof c->sv0);
@@ -485,6 +568,7 @@ aeroserv_status aeroserv__coupled_create_about(aeroserv_flow *flow, aeroserv_str
     cp.dual_cfl = run->dual_cfl;
     cp.dual_passes = run->dual_passes > 0 ? run->dual_passes : 1;
     cp.dual_start = run->dual_start;
+    cp.dual_halvings = run->dual_halvings;
     cp.log = run->log;
     cp.log_user = run->log_user;
     cp.error_text = err;

@@ -23,7 +23,12 @@ struct aeroserv_coupled {
     long spring_unconverged;               /* grid moves whose flap-spring solve stopped at its cap */
     int last_unconverged;                  /* the last step did */
     double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
-    int have_prev;                         /* dual: x^{n-1} available (BDF2) */
+    int prev_level;                        /* dual: 0 no x^{n-1} (BDF1); k >= 1: x^{n-1} lies dt / 2^(k-1)
+                                              back (the last step was halved k - 1 times) */
+    int dual_halvings;                     /* a capped step is redone as two halves, this deep at most */
+    long halved;                           /* steps (or halves) redone as two halves */
+    double sa, sb;                         /* dual: the (sub)step runs over [sa, sb] of the step */
+    int broken;                            /* a step failed after halves of it were taken */
     double beta0, beta1;                   /* 2-DOF flap: start and end of the step */
     double sv0[2], sv1[2];                 /* servo reference (beta_a, beta_a'): now, end of the step */
     long nstep;

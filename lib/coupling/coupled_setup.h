@@ -20,6 +20,7 @@ typedef struct aeroserv__coupled_run {
     aeroserv_log_fn log;
     void *log_user;
     int dual_start; /* enum aeroserv_dual_start */
+    int dual_halvings;
 } aeroserv__coupled_run;
 
 /* aeroserv_coupled_create() of flow, structure and deformer with pivot and hinge the

@@ -21,7 +21,7 @@ struct aeroserv_forced {
     double mx, my, hx, hy;           /* moment and hinge points, body frame */
     double t0;                       /* flow time at the start */
     int begun, failed;
-    long spc, total, nstep, inner_total, unconverged, spring_unconverged;
+    long spc, total, nstep, inner_total, unconverged, spring_unconverged, halved;
     double dt, dt_stable;
     aeroserv_status def_status;      /* the deformer's latest failure in a step */
     aeroserv_forced_row *hist;       /* total rows: step s at s - 1 */
@@ -39,6 +39,7 @@ void aeroserv_forced_params_init(aeroserv_forced_params *p)
     p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000.0;
     p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
+    p->dual_halvings = AEROSERV__DUAL_HALVINGS;
 }
 
 void aeroserv_forced_destroy(aeroserv_forced *r)
@@ -140,6 +141,9 @@ aeroserv_status aeroserv_forced_create(const aeroserv_forced_params *pp, aeroser
         REFUSE("dual_scheme", "forced: dual_scheme = %d: unknown", p.dual_scheme);
     if (p.dual_start != AEROSERV_DUAL_START_PREVIOUS && p.dual_start != AEROSERV_DUAL_START_EXTRAPOLATED)
         REFUSE("dual_start", "forced: dual_start = %d: unknown", p.dual_start);
+    if (p.dual_halvings < 0 || p.dual_halvings > AEROSERV__MAX_HALVINGS)
+        REFUSE("dual_halvings", "forced: dual_halvings = %d: out of range (0 to %d)", p.dual_halvings,
+               AEROSERV__MAX_HALVINGS);
 
     r = calloc(1, sizeof *r);
     if (!r) {
@@ -239,6 +243,32 @@ aeroserv_status aeroserv_forced_begin(aeroserv_forced *r)
     return AEROSERV_OK;
 }
 
+/* One dual-time (sub)step of size h; one that stops at the inner cap is not taken while
+ * depth < dual_halvings (and keep is 0) but done as two halves (docs/theory.md §7.7); should
+ * the first half break down before anything was taken, the step is done once more, kept at
+ * the cap. *capped counts the (sub)steps kept at the cap. */
+static aeroserv_status dual_step(aeroserv_forced *r, double h, int depth, int keep, aeroserv_flow_dual_opts *o,
+                                 int *capped)
+{
+    aeroserv_flow_dual_report drep;
+    memset(&drep, 0, sizeof drep);
+    o->on_cap = !keep && depth < r->p.dual_halvings ? AEROSERV_DUAL_CAP_UNDO : AEROSERV_DUAL_CAP_KEEP;
+    const double t0 = aeroserv_flow_get_time(r->flow);
+    aeroserv_status st = aeroserv_flow_step_dual(r->flow, h, motion_cb, r, o, &drep);
+    r->inner_total += drep.inner;
+    if (st == AEROSERV_ERR_NOT_CONVERGED && o->on_cap == AEROSERV_DUAL_CAP_UNDO) {
+        r->halved++;
+        st = dual_step(r, 0.5 * h, depth + 1, 0, o, capped);
+        if ((st == AEROSERV_ERR_NONPHYSICAL || st == AEROSERV_ERR_BAD_MESH) && aeroserv_flow_get_time(r->flow) == t0) {
+            r->def_status = AEROSERV_OK;
+            return dual_step(r, h, depth, 1, o, capped);
+        }
+        return st == AEROSERV_OK ? dual_step(r, 0.5 * h, depth + 1, 0, o, capped) : st;
+    }
+    if (st == AEROSERV_OK && !drep.converged) (*capped)++;
+    return st;
+}
+
 aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
 {
     if (!r) return AEROSERV_ERR_INVALID_ARG;
@@ -260,11 +290,9 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
         dopt.scheme = r->p.dual_scheme;
         dopt.cfl = r->p.dual_cfl;
         dopt.start = r->p.dual_start;
-        aeroserv_flow_dual_report drep;
-        memset(&drep, 0, sizeof drep);
-        st = aeroserv_flow_step_dual(r->flow, r->dt, motion_cb, r, &dopt, &drep);
-        r->inner_total += drep.inner;
-        if (st == AEROSERV_OK && !drep.converged) r->unconverged++;
+        int capped = 0;
+        st = dual_step(r, r->dt, 0, 0, &dopt, &capped);
+        if (st == AEROSERV_OK && capped) r->unconverged++;
     } else {
         st = aeroserv_flow_step(r->flow, r->dt, motion_cb, r);
     }
@@ -318,6 +346,8 @@ double aeroserv_forced_get_dt(const aeroserv_forced *r) { return r ? r->dt : 0.0
 double aeroserv_forced_get_stable_dt(const aeroserv_forced *r) { return r ? r->dt_stable : 0.0; }
 long aeroserv_forced_get_inner_total(const aeroserv_forced *r) { return r ? r->inner_total : 0; }
 long aeroserv_forced_get_unconverged(const aeroserv_forced *r) { return r ? r->unconverged : 0; }
+
+long aeroserv_forced_get_halved(const aeroserv_forced *r) { return r ? r->halved : 0; }
 long aeroserv_forced_get_spring_unconverged(const aeroserv_forced *r) { return r ? r->spring_unconverged : 0; }
 
 aeroserv_status aeroserv_forced_get_row(const aeroserv_forced *r, long step, aeroserv_forced_row *row)

@@ -43,6 +43,7 @@ void aeroserv_openloop_params_init(aeroserv_openloop_params *p)
     p->dual_scheme = AEROSERV__DUAL_SCHEME;
     p->dual_cfl = 1000;
     p->dual_start = AEROSERV_DUAL_START_EXTRAPOLATED;
+    p->dual_halvings = AEROSERV__DUAL_HALVINGS;
 }
 
 static void record(aeroserv_openloop *r, long step)
@@ -139,7 +140,8 @@ aeroserv_status aeroserv_openloop_create(const aeroserv_openloop_params *p, aero
     /* the coupled system about the deformer's pivot and hinge: one source of both */
     char err[AEROSERV_ERROR_TEXT_MAX] = "";
     const aeroserv__coupled_run run = {p->scheme,   r->dt,  p->dual_max_inner, p->dual_orders, p->dual_scheme,
-                                       p->dual_cfl, 1,      p->log,            p->log_user, p->dual_start};
+                                       p->dual_cfl, 1,      p->log,            p->log_user, p->dual_start,
+                                       p->dual_halvings};
     st = aeroserv__coupled_create_about(p->flow, p->structure, p->deformer, &run, err, sizeof err, NULL, &r->cpl);
     if (st != AEROSERV_OK) {
         st = aeroserv__fail(&e, st, "%s", err[0] ? err : aeroserv_strerror(st));
@@ -263,6 +265,7 @@ aeroserv_status aeroserv_openloop_get_result(const aeroserv_openloop *r, aeroser
     res.steps = r->nstep;
     res.inner_total = r->inner_total;
     res.unconverged = r->unconverged;
+    res.halved = r->cpl ? aeroserv_coupled_get_halved(r->cpl) : 0;
     res.kind = AEROSERV_RESPONSE_UNKNOWN;
     const size_t rows = (size_t)r->nstep + 1;
     if (rows >= 8) {

@@ -1,4 +1,5 @@
-/* Dual time stepping: BDF2 in physical time (BDF1 on the first step), pseudo-time
+/* Dual time stepping: BDF2 in physical time (BDF1 on the first step; of variable step
+ * where the step changes), pseudo-time
  * iterations by LU-SGS or RK5. On a moving grid the grid fluxes are the BDF2 combination
  * (3 S(n->n+1) - S(n-1->n)) / (2 dt) of the swept areas, whose sums are exactly the
  * BDF2 derivative of the dual areas V^{n+1} = V^n + sum S(n->n+1): the discrete geometric
@@ -25,6 +26,7 @@ void aeroserv_flow_dual_opts_init(aeroserv_flow_dual_opts *o)
     o->mg_cycle = 1;
     o->start = AEROSERV_DUAL_START_EXTRAPOLATED;
     o->floor = 1.0;
+    o->on_cap = AEROSERV_DUAL_CAP_KEEP;
 }
 
 /* The start of a step's inner iterations (docs/theory.md §7.4): w^n extrapolated to t_{n+1}
@@ -63,7 +65,7 @@ static double max_density_residual(const aeroserv_flow *f)
  * from the step's start, the dual areas V^{n+1}, the normals of the new grid, the BDF2
  * grid fluxes. AEROSERV_OK, the callback's failure, or BAD_MESH (a folded dual cell). */
 static aeroserv_status place_grid(aeroserv_flow *f, aeroserv_flow_motion_fn motion, void *user, int stage, double t,
-                                  int bdf2)
+                                  double ca, double cc)
 {
     const size_t nn = f->nn;
     memcpy(f->xs, f->x, nn * sizeof(double));
@@ -95,12 +97,55 @@ static aeroserv_status place_grid(aeroserv_flow *f, aeroserv_flow_motion_fn moti
     memcpy(f->vol, f->xs, nn * sizeof(double));
     memcpy(f->wall.sw, f->sw_now_wall, f->wall.n * sizeof(double));
     memcpy(f->far.sw, f->sw_now_far, f->far.n * sizeof(double));
-    if (bdf2) {
-        for (size_t k = 0; k < f->ne; k++) f->se[k] = 1.5 * f->se_now[k] - 0.5 * f->se_prev[k];
-        for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = 1.5 * f->sw_now_wall[k] - 0.5 * f->sw_prev_wall[k];
-        for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = 1.5 * f->sw_now_far[k] - 0.5 * f->sw_prev_far[k];
+    if (cc != 0) { /* BDF2: a S(n->n+1) - c S(n-1->n), the BDF2 derivative of V */
+        for (size_t k = 0; k < f->ne; k++) f->se[k] = ca * f->se_now[k] - cc * f->se_prev[k];
+        for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = ca * f->sw_now_wall[k] - cc * f->sw_prev_wall[k];
+        for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = ca * f->sw_now_far[k] - cc * f->sw_prev_far[k];
     }
     return AEROSERV_OK;
+}
+
+/* The BDF2 coefficients of a step dt after one of dt_prev (docs/theory.md §7.7): with
+ * r = dt / dt_prev, a = (1 + 2r)/(1 + r), b = 1 + r, c = r^2/(1 + r) in
+ * (a V w - b Vn wn + c Vm1 wm1)/dt (r = 1: 3/2, 2, 1/2); BDF1 (1, 1, 0) without a previous
+ * step, and where r is above 1 + sqrt 2, beyond which variable-step BDF2 is not zero-stable.
+ * Returns the order. */
+static int bdf_coefficients(double dt, double dt_prev, double *a, double *b, double *c)
+{
+    if (dt_prev > 0 && fabs(dt_prev - dt) <= 1e-12 * dt) {
+        *a = 1.5, *b = 2.0, *c = 0.5;
+        return 2;
+    }
+    const double r = dt_prev > 0 ? dt / dt_prev : 0.0;
+    if (!(r > 0) || r > 1.0 + sqrt(2.0)) {
+        *a = 1.0, *b = 1.0, *c = 0.0;
+        return 1;
+    }
+    *a = (1.0 + 2.0 * r) / (1.0 + r);
+    *b = 1.0 + r;
+    *c = r * r / (1.0 + r);
+    return 2;
+}
+
+/* Put back the flow of the step's start (w0, x0, y0, vol0, the metrics of that grid and the
+ * moment and hinge points, which the motion callback moved: ref0): a step that failed, or
+ * one that stopped at its cap and is to be redone (on_cap undo). The time levels were not
+ * shifted yet. The swept areas and grid fluxes are left zero: the next step computes its
+ * own. */
+static void undo_step(aeroserv_flow *f, int moved_before, const double ref0[4])
+{
+    const size_t nn = f->nn;
+    f->ref_x = ref0[0];
+    f->ref_y = ref0[1];
+    f->hinge_x = ref0[2];
+    f->hinge_y = ref0[3];
+    f->nu_hold = 0;
+    aeroserv__flow_copy_state(f->w, f->w0, nn);
+    memcpy(f->x, f->x0, nn * sizeof(double));
+    memcpy(f->y, f->y0, nn * sizeof(double));
+    aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
+    memcpy(f->vol, f->vol0, nn * sizeof(double));
+    f->moving = moved_before;
 }
 
 /* R* = (a V w - b Vn wn + c Vm1 wm1)/dt + R - G/dt into f->res (moving: G in f->tmp). */
@@ -149,21 +194,24 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         o.krylov_max < 1 || o.krylov_max > 200 || !(o.krylov_tol > 0 && o.krylov_tol < 1) || o.passes < 1 ||
         o.passes > 8 || o.mg_levels < 0 || o.mg_levels > 8 || o.mg_cycle < 1 || o.mg_cycle > 2 ||
         (o.start != AEROSERV_DUAL_START_PREVIOUS && o.start != AEROSERV_DUAL_START_EXTRAPOLATED) ||
-        !(o.floor >= 0 && isfinite(o.floor)))
+        !(o.floor >= 0 && isfinite(o.floor)) || (o.on_cap != AEROSERV_DUAL_CAP_KEEP && o.on_cap != AEROSERV_DUAL_CAP_UNDO))
         return aeroserv__fail(&f->err, AEROSERV_ERR_OUT_OF_RANGE,
                               "dual step: options out of range (max_inner %d, orders %g, cfl %g, omega %g, scheme %d, "
-                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d, start %d, floor %g)",
+                              "krylov_max %d, krylov_tol %g, passes %d, mg_levels %d, mg_cycle %d, start %d, floor %g, "
+                              "on_cap %d)",
                               o.max_inner, o.orders, o.cfl, o.omega, o.scheme, o.krylov_max, o.krylov_tol, o.passes,
-                              o.mg_levels, o.mg_cycle, o.start, o.floor);
+                              o.mg_levels, o.mg_cycle, o.start, o.floor, o.on_cap);
     if (o.mg_levels > 0 && o.scheme != AEROSERV_STEADY_RK5) {
         aeroserv_status ms = aeroserv__flow_mg_build(f, o.mg_levels);
         if (ms != AEROSERV_OK) return ms;
     }
     aeroserv_status st = AEROSERV_OK;
     const size_t nn = f->nn;
-    /* BDF2 only with an equal previous step */
-    const int bdf2 = f->dt_prev > 0 && fabs(f->dt_prev - dt) <= 1e-12 * dt;
-    const double ca = bdf2 ? 1.5 : 1.0, cb = bdf2 ? 2.0 : 1.0, cc = bdf2 ? 0.5 : 0.0;
+    /* BDF2, of variable step where the previous step had another size */
+    double ca, cb, cc;
+    const int bdf2 = bdf_coefficients(dt, f->dt_prev, &ca, &cb, &cc) == 2;
+    const int moved_before = f->moving;
+    const double ref0[4] = {f->ref_x, f->ref_y, f->hinge_x, f->hinge_y};
     if (!motion && f->moving) {
         /* a grid that moved before and stays now: static metrics of where it is */
         aeroserv__flow_metrics(f, NULL, NULL, f->x, f->y);
@@ -175,7 +223,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     memcpy(f->vol0, f->vol, nn * sizeof(double));
     const int moving = motion != NULL;
     if (moving) {
-        st = place_grid(f, motion, user, 0, f->time + dt, bdf2);
+        st = place_grid(f, motion, user, 0, f->time + dt, ca, cc);
         if (st == AEROSERV_ERR_BAD_MESH) goto restore;
         if (st != AEROSERV_OK) return st;
     } else {
@@ -200,9 +248,9 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
         for (size_t k = 0; k < f->ne; k++) any += fabs(f->se_prev[k]);
         if (any > 0) {
             grid_terms = 1;
-            for (size_t k = 0; k < f->ne; k++) f->se[k] = -0.5 * f->se_prev[k];
-            for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = -0.5 * f->sw_prev_wall[k];
-            for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = -0.5 * f->sw_prev_far[k];
+            for (size_t k = 0; k < f->ne; k++) f->se[k] = -cc * f->se_prev[k];
+            for (size_t k = 0; k < f->wall.n; k++) f->wall.sw[k] = -cc * f->sw_prev_wall[k];
+            for (size_t k = 0; k < f->far.n; k++) f->far.sw[k] = -cc * f->sw_prev_far[k];
         }
     }
     const double inv_tau = grid_terms ? 1.0 / dt : 0.0;
@@ -366,12 +414,18 @@ retry:;
         pass++;
         spent += r.inner;
         r.converged = 0;
-        st = place_grid(f, motion, user, pass, f->time + dt, bdf2);
+        st = place_grid(f, motion, user, pass, f->time + dt, ca, cc);
         if (st != AEROSERV_OK) goto restore;
         if (mg) aeroserv__flow_mg_geometry(f);
         goto retry;
     }
     r.inner += spent;
+    if (!r.converged && o.on_cap == AEROSERV_DUAL_CAP_UNDO) {
+        /* the caller redoes it (smaller steps): the flow of the step's start, nothing shifted */
+        undo_step(f, moved_before, ref0);
+        if (rep) *rep = r;
+        return AEROSERV_ERR_NOT_CONVERGED;
+    }
     /* shift the time levels */
     aeroserv__flow_copy_state(f->wm2, f->wm1, nn);
     f->dt_prev2 = f->dt_prev;
@@ -386,11 +440,7 @@ retry:;
     if (rep) *rep = r;
     return AEROSERV_OK;
 restore:
-    f->nu_hold = 0;
-    aeroserv__flow_copy_state(f->w, f->w0, nn);
-    memcpy(f->x, f->x0, nn * sizeof(double));
-    memcpy(f->y, f->y0, nn * sizeof(double));
-    memcpy(f->vol, f->vol0, nn * sizeof(double));
+    undo_step(f, moved_before, ref0);
     if (rep) *rep = r;
     return st;
 }

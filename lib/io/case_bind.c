@@ -48,7 +48,7 @@ static int is(const aeroserv_case *c, const char *s, const char *k, const char *
 /* The time scheme and the dual-time inner settings of a run's section ([openloop],
  * [motion], [control]: the same keys in each). */
 typedef struct inner_keys {
-    int scheme, max_inner, dual_scheme, start;
+    int scheme, max_inner, dual_scheme, start, halvings;
     double orders, cfl;
 } inner_keys;
 
@@ -61,6 +61,7 @@ static inner_keys read_inner(const aeroserv_case *c, const char *s)
     k.dual_scheme = is(c, s, "dual_scheme", "newton") ? AEROSERV_STEADY_NEWTON : AEROSERV_STEADY_LUSGS;
     k.cfl = R(c, s, "dual_cfl");
     k.start = is(c, s, "dual_start", "previous") ? AEROSERV_DUAL_START_PREVIOUS : AEROSERV_DUAL_START_EXTRAPOLATED;
+    k.halvings = (int)I(c, s, "dual_halvings");
     return k;
 }
 
@@ -68,7 +69,8 @@ static inner_keys read_inner(const aeroserv_case *c, const char *s)
  * them alike). */
 #define SET_INNER(p, k)                                                                               \
     ((p)->scheme = (k).scheme, (p)->dual_max_inner = (k).max_inner, (p)->dual_orders = (k).orders, \
-     (p)->dual_scheme = (k).dual_scheme, (p)->dual_cfl = (k).cfl, (p)->dual_start = (k).start)
+     (p)->dual_scheme = (k).dual_scheme, (p)->dual_cfl = (k).cfl, (p)->dual_start = (k).start,      \
+     (p)->dual_halvings = (k).halvings)
 
 /* ---- the table: the case key each parameter comes from, per binding ------------------- */
 
@@ -198,6 +200,7 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_FORCED, "dual_scheme", "motion", "dual_scheme"},
     {AEROSERV_CASE_BIND_FORCED, "dual_cfl", "motion", "dual_cfl"},
     {AEROSERV_CASE_BIND_FORCED, "dual_start", "motion", "dual_start"},
+    {AEROSERV_CASE_BIND_FORCED, "dual_halvings", "motion", "dual_halvings"},
 
     {AEROSERV_CASE_BIND_OPENLOOP, "scheme", "openloop", "scheme"},
     {AEROSERV_CASE_BIND_OPENLOOP, "steps_per_period", "openloop", "steps_per_period"},
@@ -207,6 +210,7 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_OPENLOOP, "dual_scheme", "openloop", "dual_scheme"},
     {AEROSERV_CASE_BIND_OPENLOOP, "dual_cfl", "openloop", "dual_cfl"},
     {AEROSERV_CASE_BIND_OPENLOOP, "dual_start", "openloop", "dual_start"},
+    {AEROSERV_CASE_BIND_OPENLOOP, "dual_halvings", "openloop", "dual_halvings"},
     {AEROSERV_CASE_BIND_OPENLOOP, "q0", "openloop", "alpha0"},
     {AEROSERV_CASE_BIND_OPENLOOP, "qdot0", "openloop", "alphadot0"},
 
@@ -217,6 +221,7 @@ static const bind_row ROWS[] = {
     {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_scheme", "control", "dual_scheme"},
     {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_cfl", "control", "dual_cfl"},
     {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_start", "control", "dual_start"},
+    {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_halvings", "control", "dual_halvings"},
     {AEROSERV_CASE_BIND_CLOSEDLOOP, "dual_passes", "control", "dual_passes"},
 };
 

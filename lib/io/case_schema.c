@@ -110,6 +110,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     CHOICE("motion", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("motion", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     CHOICE("motion", "dual_start", "extrapolated", "extrapolated|previous", "dual time: the inner iterations start from w^n extrapolated to the new time level (quadratic), or from w^n"),
+    INT("motion", "dual_halvings", AEROSERV__STR(AEROSERV__DUAL_HALVINGS), I, 0, AEROSERV__MAX_HALVINGS, I, "", "dual time: a step whose inner iterations stop at dual_max_inner short of dual_orders is redone as two half steps, this deep at most (0: kept unconverged)"),
     CHOICE("motion", "start", "steady", "steady|freestream", "initial flow: the steady flow converged at the starting position, or the uniform freestream"),
     STRING("motion", "snapshots", "0,90,180,270", "phases of the last cycle, degrees in [0, 360], at which VTU files and wall Cp are written; empty = none"),
 
@@ -144,6 +145,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     CHOICE("openloop", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("openloop", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     CHOICE("openloop", "dual_start", "extrapolated", "extrapolated|previous", "dual time: the inner iterations start from w^n extrapolated to the new time level (quadratic), or from w^n"),
+    INT("openloop", "dual_halvings", AEROSERV__STR(AEROSERV__DUAL_HALVINGS), I, 0, AEROSERV__MAX_HALVINGS, I, "", "dual time: a step whose inner iterations stop at dual_max_inner short of dual_orders is redone as two half steps, this deep at most (0: kept unconverged)"),
     REAL("openloop", "h0", "0", I, -10, 10, I, "b", "initial plunge displacement h/b (positive down)"),
     REAL("openloop", "alpha0", "0", X, -90, 90, X, "deg", "initial pitch displacement (nose up)"),
     REAL("openloop", "beta0", "0", X, -90, 90, X, "deg", "initial flap displacement (trailing edge down; needs n_dof = 3)"),
@@ -193,6 +195,7 @@ const aeroserv__case_key aeroserv__case_schema[] = {
     CHOICE("control", "dual_scheme", "newton", "lusgs|newton", "dual time: inner scheme, LU-SGS sweeps or Newton-Krylov (GMRES with a block ILU(0) of the first-order Jacobian)"),
     REAL("control", "dual_cfl", "1000", X, 0, 1e12, I, "", "dual time: pseudo-time CFL number of the inner iterations"),
     CHOICE("control", "dual_start", "extrapolated", "extrapolated|previous", "dual time: the inner iterations start from w^n extrapolated to the new time level (quadratic), or from w^n"),
+    INT("control", "dual_halvings", AEROSERV__STR(AEROSERV__DUAL_HALVINGS), I, 0, AEROSERV__MAX_HALVINGS, I, "", "dual time: a step whose inner iterations stop at dual_max_inner short of dual_orders is redone as two half steps, this deep at most (0: kept unconverged)"),
     INT("control", "dual_passes", "1", I, 1, 8, I, "", "dual time: coupling passes per step: 1 staggered (structure predicted, then corrected), 2 or more strong coupling"),
     BOOL("control", "compare_open_loop", "true", "also run the open loop (flap held at 0) with the same disturbance"),
     INT("control", "checkpoint_every", "0", I, 0, 1000000000, I, "", "write closedloop.checkpoint (and closedloop_open.checkpoint) in the output directory every this many flow steps and at the end; 0 = never"),

@@ -282,13 +282,13 @@ class ClosedLoop(_Run):
         return Coupled._borrowed(lib.aeroserv_closedloop_get_coupled(self._p()), self)
 
     def result(self):
-        """Counts (samples, steps, inner_total, unconverged), the pitch envelope with its
+        """Counts (samples, steps, inner_total, unconverged, halved), the pitch envelope with its
         ``verdict`` (a word) and the actuator loads."""
         r = ffi.new("aeroserv_closedloop_result *")
         r.struct_size = ffi.sizeof("aeroserv_closedloop_result")
         self._check(lib.aeroserv_closedloop_get_result(self._p(), r))
         d = {f: getattr(r, f) for f in ("samples", "steps", "total_steps", "restart_step", "inner_total",
-                                        "unconverged", "spring_unconverged")}
+                                        "unconverged", "spring_unconverged", "halved")}
         d["envelope"] = {f: getattr(r.envelope, f) for f, _ in ffi.typeof(r.envelope).fields if f != "struct_size"}
         d["verdict"] = VERDICT.get(r.envelope.verdict, "unknown")
         d["loads"] = {f: getattr(r.loads, f) for f, _ in ffi.typeof(r.loads).fields if f != "struct_size"}
@@ -354,13 +354,13 @@ class Ensemble(Handle):
 
     def members(self):
         """One dict a run: seed, failed, verdict (a word), envelope, steps, inner_total,
-        unconverged, wall_s, period_max (a NumPy array, rad)."""
+        unconverged, halved, wall_s, period_max (a NumPy array, rad)."""
         out = []
         m = ffi.new("aeroserv_closedloop_member *")
         for i in range(len(self)):
             m.struct_size = ffi.sizeof("aeroserv_closedloop_member")
             self._check(lib.aeroserv_closedloop_ensemble_get_member(self._p(), i, m))
-            d = {f: getattr(m, f) for f in ("seed", "steps", "inner_total", "unconverged", "wall_s")}
+            d = {f: getattr(m, f) for f in ("seed", "steps", "inner_total", "unconverged", "halved", "wall_s")}
             d["failed"] = bool(m.failed)
             d["envelope"] = {f: getattr(m.envelope, f) for f, _ in ffi.typeof(m.envelope).fields
                              if f != "struct_size"}
@@ -464,7 +464,7 @@ class OpenLoop(_Run):
                         "aeroserv_openloop_row")
 
     def result(self):
-        """steps, inner_total, unconverged; the pitch history's kind (a word), zeta, omega and
+        """steps, inner_total, unconverged, halved; the pitch history's kind (a word), zeta, omega and
         lco_amplitude; the modal classification (every degree of freedom); and the verdict
         (unstable, from the modes when they could be told apart: verdict, verdict_zeta,
         verdict_omega, verdict_modal). After a failed step (``run()`` raised), breakdown is True
@@ -472,7 +472,7 @@ class OpenLoop(_Run):
         r = ffi.new("aeroserv_openloop_result *")
         r.struct_size = ffi.sizeof("aeroserv_openloop_result")
         self._check(lib.aeroserv_openloop_get_result(self._p(), r))
-        d = {"steps": r.steps, "inner_total": r.inner_total, "unconverged": r.unconverged,
+        d = {"steps": r.steps, "inner_total": r.inner_total, "unconverged": r.unconverged, "halved": r.halved,
              "classified": bool(r.classified), "kind": RESPONSE.get(r.kind, "unknown"), "kind_code": int(r.kind),
              "zeta": r.dominant.zeta, "omega": r.dominant.omega, "lco_amplitude": r.lco_amplitude,
              "unstable": None if r.unstable < 0 else bool(r.unstable), "verdict": RESPONSE.get(r.verdict, "unknown"),
@@ -546,6 +546,11 @@ class Forced(_Run):
     def unconverged(self):
         """Dual-time steps whose inner iterations stopped at their cap."""
         return int(lib.aeroserv_forced_get_unconverged(self._p()))
+
+    @property
+    def halved(self):
+        """Dual-time steps (or halves) at the cap redone as two halves (docs/theory.md §7.7)."""
+        return int(lib.aeroserv_forced_get_halved(self._p()))
 
     def history(self):
         """Rows 1..steps (t, alpha, h, beta, cl, cd, cm, ch) as a dict of NumPy arrays."""

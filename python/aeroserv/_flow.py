@@ -315,6 +315,11 @@ class Coupled(Handle):
         """Steps whose inner iterations stopped at their cap."""
         return int(lib.aeroserv_coupled_get_unconverged(self._p()))
 
+    @property
+    def halved(self):
+        """Steps (or halves) at the cap redone as two halves (docs/theory.md §7.7)."""
+        return int(lib.aeroserv_coupled_get_halved(self._p()))
+
     def displacement(self, x_station):
         z = ffi.new("double *")
         self._check(lib.aeroserv_coupled_get_displacement(self._p(), float(x_station), z))

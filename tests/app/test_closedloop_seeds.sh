@@ -32,7 +32,7 @@ if command -v gnuplot >/dev/null; then
 fi
 ls -R "$work/e" | grep -q tmp && fail "temporary file left"
 runs="$work/e/ensemble_runs.csv"
-head -1 "$runs" | grep -qx "seed,verdict,before_deg,first_period_after_deg,last_period_deg,t_half_periods,beta_peak_deg,unconverged_steps,steps,inner_per_step,wall_s" \
+head -1 "$runs" | grep -qx "seed,verdict,before_deg,first_period_after_deg,last_period_deg,t_half_periods,beta_peak_deg,unconverged_steps,steps,inner_per_step,wall_s,halved_steps" \
   || fail "runs header: $(head -1 "$runs")"
 [ "$(awk -F, 'NR>1 {printf "%s ", $1}' "$runs")" = "5 6 7 " ] || fail "runs rows: $(awk -F, 'NR>1 {printf "%s ", $1}' "$runs")"
 # the seeds excite differently: three different learning commands

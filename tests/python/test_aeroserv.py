@@ -251,7 +251,7 @@ def test_forced_pitch_oscillation():
     assert np.max(h["alpha"]) == pytest.approx((0.016 + 2.51) * DEG, rel=0.01)
     cl = cyc[0]["cl"]
     assert 0.1 < cl["amplitude"] < 0.6 and abs(cl["mean"]) < 0.05  # lift slope about 2 pi / beta per rad
-    assert run.unconverged >= 0
+    assert run.unconverged >= 0 and run.halved >= 0
 
 
 def test_flutter_search_brackets_a_boundary():

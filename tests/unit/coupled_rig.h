@@ -28,6 +28,7 @@ typedef struct rig_spec {
     double hinge_x;             /* > 0: the flap hinge of flow, deformer and coupled system; 0: none */
     double sor_omega;           /* > 0: the deformer's SOR factor; 0: its default */
     int dual_passes;            /* > 0: coupling passes per dual step; 0: the default (1) */
+    int dual_halvings;          /* > 0: this; < 0: none (a capped step is kept); 0: the default (1) */
 } rig_spec;
 
 typedef struct rig {
@@ -148,8 +149,10 @@ static inline void rig_make_spec(rig *r, const rig_spec *p)
     if (p->inner_0_2) {
         cp.dual_scheme = AEROSERV_STEADY_LUSGS;
         cp.dual_start = AEROSERV_DUAL_START_PREVIOUS;
+        cp.dual_halvings = 0; /* 0.2 kept a step at the cap */
     }
     if (p->dual_passes > 0) cp.dual_passes = p->dual_passes;
+    if (p->dual_halvings != 0) cp.dual_halvings = p->dual_halvings > 0 ? p->dual_halvings : 0;
     assert_int_equal(aeroserv_coupled_create(&cp, &r->c), AEROSERV_OK);
 }
 

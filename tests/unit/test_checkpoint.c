@@ -33,8 +33,8 @@ typedef struct app_blob {
 /* A coarse NACA 0012 system at M 0.5. dt <= 0: explicit dt from the stable step of the
  * (steady) flow, dual dt from period / 40. steady = 0 leaves the flow at free stream (the
  * restart side: everything is overwritten by the checkpoint, which this checks too). */
-static void rig_make_orders(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme,
-                            double dual_orders)
+static void rig_make_cap(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme,
+                         double dual_orders, int max_inner)
 {
     rig_spec p;
     rig_spec_init(&p);
@@ -46,10 +46,18 @@ static void rig_make_orders(rig *r, int scheme, int ndof, int n_surface, int ste
     p.scheme = scheme;
     p.dt = dt;
     p.steps_per_period = scheme == AEROSERV_COUPLED_DUAL ? 40 : 0;
-    p.dual_max_inner = 20;
+    p.dual_max_inner = max_inner;
+    if (max_inner < 20) p.dual_halvings = 1; /* the capped steps of the halving restart: one level */
     p.dual_scheme = dual_scheme;
     if (dual_orders > 0) p.dual_orders = dual_orders;
     rig_make_spec(r, &p);
+}
+
+/* At most 20 inner iterations per step. */
+static void rig_make_orders(rig *r, int scheme, int ndof, int n_surface, int steady, double dt, int dual_scheme,
+                            double dual_orders)
+{
+    rig_make_cap(r, scheme, ndof, n_surface, steady, dt, dual_scheme, dual_orders, 20);
 }
 
 /* The same at the default inner tolerance. */
@@ -237,7 +245,10 @@ static unsigned char *strip_section(const unsigned char *img, size_t n, const ch
 
 /* ---- bit-for-bit restart --------------------------------------------------- */
 
-static void restart_case_inner(int scheme, int ndof, int dual_scheme)
+/* orders > 0: the inner tolerance; 12 with a cap of 2 inner iterations: every step stops at
+ * its cap and is redone as two halves (docs/theory.md §7.7), the checkpoint then holds a
+ * structural level half a step back */
+static void restart_case_orders(int scheme, int ndof, int dual_scheme, double orders)
 {
     tmpdir dir;
     dir_make(&dir);
@@ -246,7 +257,7 @@ static void restart_case_inner(int scheme, int ndof, int dual_scheme)
 
     /* reference: 12 steps, checkpoint after step 6 */
     rig a;
-    rig_make_inner(&a, scheme, ndof, 48, 1, 0, dual_scheme);
+    rig_make_cap(&a, scheme, ndof, 48, 1, 0, dual_scheme, orders, orders >= 12 ? 2 : 20);
     kick(&a);
     app_blob blob;
     memset(&blob, 0, sizeof blob);
@@ -280,7 +291,7 @@ static void restart_case_inner(int scheme, int ndof, int dual_scheme)
 
     /* restart: a fresh system (flow left at free stream) with the dt of the file */
     rig b;
-    rig_make_inner(&b, scheme, ndof, 48, 0, info.dt, dual_scheme);
+    rig_make_cap(&b, scheme, ndof, 48, 0, info.dt, dual_scheme, orders, orders >= 12 ? 2 : 20);
     app_blob got;
     memset(&got, 0, sizeof got);
     size_t got_size = 0;
@@ -311,10 +322,20 @@ static void restart_case_inner(int scheme, int ndof, int dual_scheme)
     assert_true(snap_same(&ref, &again, b.nn));
     /* the motion was not trivial */
     assert_true(fabs(ref.q[0]) > 1e-6);
+    if (orders >= 12) {
+        print_message("  %ld of the %d steps after the restart were redone as two halves\n",
+                      aeroserv_coupled_get_halved(b.c), N_STEPS - CKP_STEP);
+        assert_int_equal(aeroserv_coupled_get_halved(b.c), N_STEPS - CKP_STEP);
+    }
     snap_free(&ref);
     snap_free(&again);
     rig_free(&b);
     assert_int_equal(dir_remove(&dir), 1); /* no temporary left behind */
+}
+
+static void restart_case_inner(int scheme, int ndof, int dual_scheme)
+{
+    restart_case_orders(scheme, ndof, dual_scheme, 0.0);
 }
 
 static void restart_case(int scheme, int ndof)
@@ -326,6 +347,12 @@ static void test_restart_dual_newton_2dof(void **state)
 {
     (void)state;
     restart_case_inner(AEROSERV_COUPLED_DUAL, 2, AEROSERV_STEADY_NEWTON);
+}
+
+static void test_restart_dual_halved_2dof(void **state)
+{
+    (void)state;
+    restart_case_orders(AEROSERV_COUPLED_DUAL, 2, AEROSERV_STEADY_NEWTON, 12.0);
 }
 
 static void test_restart_explicit_2dof(void **state)
@@ -634,6 +661,7 @@ int main(void)
         cmocka_unit_test(test_restart_dual_2dof),
         cmocka_unit_test(test_restart_dual_3dof),
         cmocka_unit_test(test_restart_dual_newton_2dof),
+        cmocka_unit_test(test_restart_dual_halved_2dof),
         cmocka_unit_test(test_restart_explicit_3dof),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_version1_file),

@@ -170,6 +170,88 @@ static void test_servo_explicit_and_dual_agree(void **state)
     assert_true(fabs(ad - ae) < 0.03 * fabs(ae));
 }
 
+/* A step that stops at the inner cap is redone as two halves (dual_halvings, docs/theory.md
+ * §7.7). With a single inner iteration allowed, every step of A (dt, one halving) stops at
+ * the cap, is undone and done as two halves that stop at the cap in their turn and are kept:
+ * A must be, bit for bit, B (dt/2, no halving) after twice the steps, its flow put back
+ * exactly after each refused attempt and its halves true half steps (the structure's
+ * variable-step BDF2 at ratio 1/2 and back). With a flap ramp (flap = 1) the halves see the
+ * flap at their ends, beta0 + (beta1 - beta0)/2 first: B is given the same values; the flap
+ * springs' iterative solve, warm-started from the refused attempt's, leaves A within its
+ * tolerance of B, not bit for bit. With two halvings (C) the quarters follow the same way,
+ * and the counts are those of the tree. */
+static void halved_run(int flap)
+{
+    rig a, b, c;
+    for (int k = 0; k < 3; k++) {
+        rig_spec p;
+        spec_of(&p, 0.7, 3.0, AEROSERV_COUPLED_DUAL, k == 1 ? 80 : 40);
+        p.hinge_x = 0.75;
+        p.dual_max_inner = 1;
+        p.dual_orders = 12;
+        p.dual_halvings = k == 0 ? 1 : k == 1 ? -1 : 2;
+        rig_make_spec(k == 0 ? &a : k == 1 ? &b : &c, &p);
+    }
+    const double dq[2] = {-0.02 * a.wa / 0.5, 0};
+    assert_int_equal(aeroserv_coupled_add_velocity(a.c, dq), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_add_velocity(b.c, dq), AEROSERV_OK);
+    assert_int_equal(aeroserv_coupled_add_velocity(c.c, dq), AEROSERV_OK);
+    for (int s = 0; s < 6; s++) {
+        const double b0 = flap ? 0.002 * s : 0.0, b1 = flap ? 0.002 * (s + 1) : 0.0;
+        assert_int_equal(aeroserv_coupled_set_flap(a.c, b1), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_set_flap(c.c, b1), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_step(a.c), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_step(c.c), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_set_flap(b.c, b0 + 0.5 * (b1 - b0)), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_step(b.c), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_set_flap(b.c, b1), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_step(b.c), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_last_step_converged(a.c), 0);
+    }
+    double qa[2], qda[2], qb[2], qdb[2], qc[2];
+    aeroserv_coupled_get_state(a.c, qa, qda);
+    aeroserv_coupled_get_state(b.c, qb, qdb);
+    aeroserv_coupled_get_state(c.c, qc, NULL);
+    aeroserv_flow_loads la, lb;
+    aeroserv_coupled_get_loads(a.c, &la);
+    aeroserv_coupled_get_loads(b.c, &lb);
+    aeroserv_coupled_report ra, rb;
+    aeroserv_coupled_get_report(a.c, &ra);
+    aeroserv_coupled_get_report(b.c, &rb);
+    print_message("flap %d: 6 steps halved / 12 half steps: h/b %.12g / %.12g, alpha %.12g / %.12g, C_l %.12g / "
+                  "%.12g, t %.15g / %.15g; halved %ld, unconverged %ld / %ld; two halvings: h/b %.12g, halved %ld\n",
+                  flap, qa[0], qb[0], qa[1], qb[1], la.cl, lb.cl, ra.time, rb.time, aeroserv_coupled_get_halved(a.c),
+                  aeroserv_coupled_get_unconverged(a.c), aeroserv_coupled_get_unconverged(b.c), qc[0],
+                  aeroserv_coupled_get_halved(c.c));
+    if (!flap) {
+        assert_memory_equal(qa, qb, sizeof qa);
+        assert_memory_equal(qda, qdb, sizeof qda);
+        assert_true(la.cl == lb.cl && la.cm == lb.cm && la.ch == lb.ch);
+    } else {
+        assert_true(fabs(qa[0] - qb[0]) < 1e-6 * fabs(qb[0]) && fabs(qa[1] - qb[1]) < 1e-6 * fabs(qb[1]));
+        assert_true(fabs(la.cl - lb.cl) < 1e-6 * fabs(lb.cl));
+    }
+    assert_true(ra.time == rb.time);
+    assert_int_equal(ra.step, 6);
+    assert_int_equal(rb.step, 12);
+    assert_int_equal(aeroserv_coupled_get_halved(a.c), 6);
+    assert_int_equal(aeroserv_coupled_get_halved(b.c), 0);
+    assert_int_equal(aeroserv_coupled_get_unconverged(a.c), 6); /* steps, not halves */
+    assert_int_equal(aeroserv_coupled_get_unconverged(b.c), 12);
+    assert_int_equal(aeroserv_coupled_get_halved(c.c), 6 * 3); /* each step and both its halves */
+    assert_true(fabs(qc[0] - qa[0]) < 0.05 * fabs(qa[0]));
+    rig_free(&a);
+    rig_free(&b);
+    rig_free(&c);
+}
+
+static void test_capped_step_halved(void **state)
+{
+    (void)state;
+    halved_run(0);
+    halved_run(1);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -321,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_servo_explicit_and_dual_agree),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_spring_cap_counted),
+        cmocka_unit_test(test_capped_step_halved),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -438,9 +438,12 @@ static void test_steady_schemes(void **state)
 }
 
 /* Dual time stepping keeps uniform flow uniform on a moving grid (BDF2 discrete GCL). */
-static void test_dual_freestream_moving(void **state)
+/* Uniform flow through `steps` dual-time steps on the moving grid, each `ratio[s % n]` times
+ * the one before (the first dt): it stays uniform to round-off, and the time order of every
+ * step is the one of docs/theory.md §7.7 (1 for the first and after a jump of more than
+ * 1 + sqrt 2, else 2). */
+static void dual_freestream_run(const double *ratio, int n, int steps)
 {
-    (void)state;
     aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
     aeroserv_flow *f = make_flow(m, 0.8, 0.0, 1);
     double dt;
@@ -452,17 +455,96 @@ static void test_dual_freestream_moving(void **state)
     o.max_inner = 5;
     o.floor = 0; /* iterate on the round-off residual (with the floor no iteration would run) */
     aeroserv_flow_dual_report r;
-    for (int s = 0; s < 200; s++) {
-        assert_int_equal(aeroserv_flow_step_dual(f, dt, move, &mo, &o, &r), AEROSERV_OK);
-        assert_int_equal(r.order, s == 0 ? 1 : 2);
+    double h = dt;
+    for (int s = 0; s < steps; s++) {
+        const double q = s == 0 ? 1.0 : ratio[s % n];
+        h *= q;
+        assert_int_equal(aeroserv_flow_step_dual(f, h, move, &mo, &o, &r), AEROSERV_OK);
+        assert_int_equal(r.order, s == 0 || q > 1 + sqrt(2.0) ? 1 : 2);
     }
     double drho, du;
     max_dev(f, m->nn, 0.8, &drho, &du);
-    print_message("dual time, 200 BDF2 steps on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n",
-                  drho, du);
+    print_message("dual time, %d steps (%s) on a moving grid: max |rho - 1| = %.3g, max |u - M|, |v| = %.3g\n",
+                  steps, n > 1 ? "of varying size" : "BDF2", drho, du);
     assert_true(drho < 1e-12);
     assert_true(du < 1e-12);
     aeroserv_flow_destroy(f);
+    aeroserv_mesh_destroy(m);
+}
+
+static void test_dual_freestream_moving(void **state)
+{
+    (void)state;
+    const double one = 1.0;
+    dual_freestream_run(&one, 1, 200);
+}
+
+/* Variable-step BDF2 (docs/theory.md §7.7): steps of dt, dt/2, dt/4, 2 dt ... keep the
+ * freestream (the grid fluxes a S(n->n+1) - c S(n-1->n) are the BDF2 derivative of the dual
+ * areas at any step ratio); a step 4 or 3 times its predecessor is BDF1. */
+static void test_dual_variable_step_freestream(void **state)
+{
+    (void)state;
+    static const double ratio[12] = {1, 0.5, 0.5, 2, 1, 0.25, 4, 2, 0.5, 1, 3, 1}; /* of the step before */
+    dual_freestream_run(ratio, 12, 60);
+}
+
+/* A step refused at its cap (on_cap = AEROSERV_DUAL_CAP_UNDO) leaves no trace: state, grid,
+ * time and loads as before it, and the steps that follow are bit-identical to those of a
+ * flow that never tried it. */
+static void test_dual_cap_undo(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 48, 12);
+    aeroserv_flow *fa = make_flow(m, 0.75, 1.0, 0), *fb = make_flow(m, 0.75, 1.0, 0);
+    double dt;
+    aeroserv_flow_get_stable_dt(fa, &dt);
+    dt *= 40;
+    motion ma = {m, 2 * 3.14159265358979323846 / (30 * dt), 2 * DEG, 0.02, 2 * DEG, 0}, mb = ma;
+    aeroserv_flow_dual_opts o, cap;
+    aeroserv_flow_dual_opts_init(&o);
+    o.scheme = AEROSERV_STEADY_NEWTON;
+    o.max_inner = 30;
+    o.orders = 3;
+    cap = o;
+    cap.max_inner = 1;
+    cap.orders = 12;
+    cap.on_cap = AEROSERV_DUAL_CAP_UNDO;
+    const size_t n = m->nn;
+    double *ra = malloc(4 * n * sizeof *ra), *rb = ra + n, *xa = ra + 2 * n, *xb = ra + 3 * n;
+    aeroserv_flow_dual_report r;
+    for (int s = 0; s < 8; s++) {
+        if (s % 3 == 1) {
+            aeroserv_flow_loads l0, l1;
+            aeroserv_flow_get_loads(fa, &l0);
+            aeroserv_flow_get_field(fa, AEROSERV_FIELD_DENSITY, ra, n);
+            const double t0 = aeroserv_flow_get_time(fa);
+            /* half the step: a variable-step attempt */
+            assert_int_equal(aeroserv_flow_step_dual(fa, 0.5 * dt, move, &ma, &cap, &r), AEROSERV_ERR_NOT_CONVERGED);
+            assert_int_equal(r.converged, 0);
+            aeroserv_flow_get_loads(fa, &l1);
+            aeroserv_flow_get_field(fa, AEROSERV_FIELD_DENSITY, rb, n);
+            assert_memory_equal(ra, rb, n * sizeof *ra);
+            assert_true(aeroserv_flow_get_time(fa) == t0);
+            assert_true(l0.cl == l1.cl && l0.cm == l1.cm && l0.ch == l1.ch);
+        }
+        assert_int_equal(aeroserv_flow_step_dual(fa, dt, move, &ma, &o, &r), AEROSERV_OK);
+        assert_int_equal(aeroserv_flow_step_dual(fb, dt, move, &mb, &o, &r), AEROSERV_OK);
+    }
+    aeroserv_flow_get_field(fa, AEROSERV_FIELD_PRESSURE, ra, n);
+    aeroserv_flow_get_field(fb, AEROSERV_FIELD_PRESSURE, rb, n);
+    assert_memory_equal(ra, rb, n * sizeof *ra);
+    aeroserv_flow_get_grid(fa, xa, rb, n);
+    aeroserv_flow_get_grid(fb, xb, ra, n);
+    assert_memory_equal(xa, xb, n * sizeof *xa);
+    aeroserv_flow_loads la, lb;
+    aeroserv_flow_get_loads(fa, &la);
+    aeroserv_flow_get_loads(fb, &lb);
+    print_message("after 8 steps, 3 of them tried and undone before: C_l %.12f / %.12f\n", la.cl, lb.cl);
+    assert_true(la.cl == lb.cl && la.cm == lb.cm);
+    free(ra);
+    aeroserv_flow_destroy(fa);
+    aeroserv_flow_destroy(fb);
     aeroserv_mesh_destroy(m);
 }
 
@@ -876,6 +958,8 @@ int main(void)
         cmocka_unit_test(test_multigrid),
         cmocka_unit_test(test_shock_positions),
         cmocka_unit_test(test_dual_freestream_moving),
+        cmocka_unit_test(test_dual_variable_step_freestream),
+        cmocka_unit_test(test_dual_cap_undo),
         cmocka_unit_test(test_dual_matches_explicit),
         cmocka_unit_test(test_breakdown_keeps_last_good_state),
         cmocka_unit_test(test_bad_input),

@@ -224,6 +224,10 @@ static void breakdown_params(const rig *r, aeroserv_openloop_params *p, char *er
     p->dual_scheme = AEROSERV_STEADY_LUSGS;
     p->dual_orders = 2;
     p->dual_start = AEROSERV_DUAL_START_PREVIOUS; /* 0.2 started the inner iterations from w^n */
+    /* 0.2 kept a step at the cap; its 20 sweeps reach about one of the two orders at any
+     * step size, so that halving would only multiply the unconverged steps (docs/theory.md
+     * §7.7) */
+    p->dual_halvings = 0;
 }
 
 static void test_breakdown(void **state)
