@@ -491,6 +491,20 @@ static void test_refusals(void **state)
              (unsigned long long)le64(mod + n - 8), (unsigned long long)fnv1a(mod, n - 8));
     assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
 
+    /* a previous structural level deeper than any halving (docs/checkpoint.md, STRC prev_level),
+     * the checksum made good */
+    {
+        memcpy(mod, img, n);
+        size_t pos = 128;
+        while (pos + 16 <= n - 8 && memcmp(mod + pos, "STRC", 4) != 0) pos += 16 + (size_t)le64(mod + pos + 8);
+        assert_true(pos + 16 + 208 <= n - 8);
+        put_le(mod + pos + 16 + 8 * (1 + 4 * 6), 9, 8);
+        put_le(mod + n - 8, fnv1a(mod, n - 8), 8);
+        spit(bad, mod, n);
+        snprintf(msg, sizeof msg, "%s: section 'STRC': previous structural level 9, at most 5", bad);
+        assert_refused(&x, bad, AEROSERV_ERR_PARSE, msg);
+    }
+
     /* another mesh (n_surface 40) */
     aeroserv_checkpoint_info ia, ib;
     ia.struct_size = ib.struct_size = sizeof ia;
