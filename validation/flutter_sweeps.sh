@@ -14,20 +14,23 @@ fi
 run=${AEROSERV_MPIRUN:-}
 machs=0.70,0.72,0.74,0.76,0.78,0.80,0.82,0.84,0.85,0.86,0.87,0.88,0.89,0.90
 common="--set flutter.machs=$machs --set flutter.u_low=1.5 --set flutter.u_high=4.5 --set flutter.periods=8 --set flutter.tolerance=0.01"
-mkdir -p results/fig10_nk
-# results/fig10_nk, results/isogai_nk: the sweeps with the converged inner iterations of 0.3
-# (Newton-Krylov to 4 orders from the extrapolated start; docs/validation.md 6.4, 6.6),
-# resumed from their runs files (a rerun with this build reuses every run whose signature
-# matches). Kept for comparison: results/fig10_modal and results/isogai (the same searches
-# with LU-SGS to 2 orders, most steps at the inner cap) and results/fig10 (0.2: the pitch
-# history alone decided).
+mkdir -p results/fig10_halved
+# results/fig10_halved: the Fig. 10 sweeps with a capped step redone as two halves (the
+# default dual_halvings = 3 since d6c16ff; docs/validation.md 6.4; Isogai into
+# results/isogai_halved, not yet run with it); results/isogai_nk and
+# results/fig10_nk: the converged inner iterations of 0.3 before it (Newton-Krylov to 4
+# orders from the extrapolated start; docs/validation.md 6.4, 6.6). A rerun with this build
+# reuses every run whose signature matches (the case keys, dual_halvings among them).
+# Kept for comparison: results/fig10_nk, results/fig10_modal and results/isogai (the same
+# searches with LU-SGS to 2 orders, most steps at the inner cap) and results/fig10 (0.2:
+# the pitch history alone decided).
 echo "== Fig. 10, flap free (3 DOF)"
-$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_3dof_flutter.ini $common --output results/fig10_nk/free || true
+$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_3dof_flutter.ini $common --output results/fig10_halved/free || true
 echo "== Fig. 10, flap locked (2 DOF)"
-$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_locked.ini $common --output results/fig10_nk/locked || true
+$run "$build/aeroserv" flutter ../cases/fig10_naca64a006_locked.ini $common --output results/fig10_halved/locked || true
 echo "== Isogai case A"
 $run "$build/aeroserv" flutter ../cases/isogai_case_a.ini --set flutter.periods=8 --set flutter.u_high=10 \
-  --output results/isogai_nk || true
+  --output results/isogai_halved || true
 gnuplot -e "dir='results'; out='../docs/img/fig10_boundary.png'" plot_fig10.gp
 # the incompressible (Theodorsen) flutter speed index of the same section, for the plot
 "$build/aeroserv" linflutter ../cases/isogai_case_a.ini --quiet --no-png --output results/isogai/linflutter
