@@ -16,6 +16,23 @@
 
 const double aeroserv__rk5_alpha[5] = {0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
 
+int aeroserv__bdf_coefficients(double dt, double dt_prev, double *a, double *b, double *c)
+{
+    if (dt_prev > 0 && fabs(dt_prev - dt) <= 1e-12 * dt) {
+        *a = 1.5, *b = 2.0, *c = 0.5;
+        return 2;
+    }
+    const double r = dt_prev > 0 ? dt / dt_prev : 0.0;
+    if (!(r > 0) || r > 1.0 + sqrt(2.0)) {
+        *a = 1.0, *b = 1.0, *c = 0.0;
+        return 1;
+    }
+    *a = (1.0 + 2.0 * r) / (1.0 + r);
+    *b = 1.0 + r;
+    *c = r * r / (1.0 + r);
+    return 2;
+}
+
 const char *aeroserv_strerror(aeroserv_status status)
 {
     switch (status) {

@@ -34,6 +34,13 @@
 #define AEROSERV__DUAL_HALVINGS 3
 #define AEROSERV__MAX_HALVINGS 4 /* dual_halvings at most */
 
+/* The BDF coefficients of a step dt after one of dt_prev, for the flow and the coupled
+ * structure alike (docs/theory.md §7.7): with r = dt / dt_prev, a = (1 + 2r)/(1 + r),
+ * b = 1 + r, c = r^2/(1 + r) in (a x^{n+1} - b x^n + c x^{n-1})/dt (an equal step: exactly
+ * 3/2, 2, 1/2); BDF1 (1, 1, 0) where dt_prev <= 0 (no previous step) or r > 1 + sqrt 2,
+ * beyond which variable-step BDF2 is not zero-stable. Returns the order, 1 or 2. */
+int aeroserv__bdf_coefficients(double dt, double dt_prev, double *a, double *b, double *c);
+
 /* Threads a handle uses when its parameters say 0: one, unless the environment variable
  * OMP_NUM_THREADS is set (then OpenMP's number). 1 in a build without OpenMP. */
 int aeroserv__default_threads(void);

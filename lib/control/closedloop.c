@@ -275,8 +275,7 @@ aeroserv_status aeroserv_closedloop_get_result(const aeroserv_closedloop *r, aer
     x.restart_step = r->restart_step;
     x.inner_total = r->inner_total;
     x.unconverged = unconverged_of(r);
-    if (res->struct_size >= offsetof(aeroserv_closedloop_result, halved) + sizeof x.halved)
-        x.halved = aeroserv_coupled_get_halved(r->cpl);
+    x.halved = aeroserv_coupled_get_halved(r->cpl); /* copied only where struct_size holds it */
     x.spring_unconverged = aeroserv_coupled_get_spring_unconverged(r->cpl);
     x.envelope.struct_size = sizeof x.envelope;
     aeroserv_adaptive_get_envelope(r->ad, &x.envelope);

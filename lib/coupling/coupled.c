@@ -7,6 +7,7 @@
 #include "../common/common_internal.h"
 #include "coupled_internal.h"
 #include "coupled_setup.h"
+#include "halving.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
@@ -359,12 +360,8 @@ static aeroserv_status bdf_solve(aeroserv_coupled *c, const aeroserv_structure_l
     double zero[6] = {0, 0, 0, 0, 0, 0};
     aeroserv_structure_get_derivative(c->st, zero, sl, servo_at(c, c->sb, sv), g); /* loads, servo at the end */
     const double h = step_size(c);
-    double ca = 1.0, cb = 1.0, cc = 0.0;
-    if (c->prev_level > 0) {
-        const double r = h / ldexp(c->dt, 1 - c->prev_level); /* a power of two */
-        if (r == 1.0) ca = 1.5, cb = 2.0, cc = 0.5;
-        else if (r <= 1.0 + sqrt(2.0)) ca = (1.0 + 2.0 * r) / (1.0 + r), cb = 1.0 + r, cc = r * r / (1.0 + r);
-    }
+    double ca, cb, cc;
+    aeroserv__bdf_coefficients(h, c->prev_level > 0 ? ldexp(c->dt, 1 - c->prev_level) : 0.0, &ca, &cb, &cc);
     for (int j = 0; j < m; j++) {
         memset(e, 0, sizeof e);
         e[j] = 1.0;
@@ -395,19 +392,18 @@ static aeroserv_status bdf_correct(aeroserv_coupled *c, const aeroserv_structure
 
 /* What the dual (sub)steps of one step did together. */
 typedef struct dual_tally {
+    aeroserv_coupled *c;
     int inner;       /* inner iterations, of the attempts redone too */
     double orders;   /* the least drop of the (sub)steps taken */
-    int capped;      /* (sub)steps taken at the cap (the step counts once) */
 } dual_tally;
 
-/* One dual-time (sub)step over [sa, sb] of the step: the structure predicted, the flow's
- * inner iterations on the predicted grid, the structure corrected. A (sub)step that stops at
- * the inner cap is not taken while depth < dual_halvings (and keep is 0): the flow is put
- * back and the interval is done as two halves (docs/theory.md §7.7). Should the first half
- * break down (a non-physical state, a folded cell) before anything was taken, the interval
- * is done once more as one step kept at the cap, as without the halving. */
-static aeroserv_status dual_substep(aeroserv_coupled *c, double sa, double sb, int depth, int keep, dual_tally *t)
+/* One dual-time (sub)step over [sa, sb] of the step (an aeroserv__substep_fn, halving.h):
+ * the structure predicted, the flow's inner iterations on the predicted grid, the structure
+ * corrected. */
+static aeroserv_status dual_substep(void *user, double sa, double sb, int depth, int on_cap, int *capped)
 {
+    dual_tally *t = user;
+    aeroserv_coupled *c = t->c;
     c->sa = sa;
     c->sb = sb;
     const double h = step_size(c);
@@ -437,35 +433,17 @@ static aeroserv_status dual_substep(aeroserv_coupled *c, double sa, double sb, i
     o.cfl = c->dual_cfl;
     o.passes = c->dual_passes;
     o.start = c->dual_start;
-    o.on_cap = !keep && depth < c->dual_halvings ? AEROSERV_DUAL_CAP_UNDO : AEROSERV_DUAL_CAP_KEEP;
+    o.on_cap = on_cap;
     aeroserv_flow_dual_report r;
-    const double t0 = aeroserv_flow_get_time(c->flow);
     st = aeroserv_flow_step_dual(c->flow, h, dual_motion, c, &o, &r);
     t->inner += r.inner;
-    if (st == AEROSERV_ERR_NOT_CONVERGED && o.on_cap == AEROSERV_DUAL_CAP_UNDO) {
-        c->halved++;
-        aeroserv__log(&c->err, AEROSERV_LOG_DEBUG,
-                      "coupled: step %ld: [%g, %g] of the step stopped at %d inner iterations (%.2f orders): "
-                      "redone as two halves",
-                      c->nstep + 1, sa, sb, r.inner, r.orders);
-        const double mid = 0.5 * (sa + sb);
-        st = dual_substep(c, sa, mid, depth + 1, 0, t);
-        if ((st == AEROSERV_ERR_NONPHYSICAL || st == AEROSERV_ERR_BAD_MESH) && aeroserv_flow_get_time(c->flow) == t0) {
-            aeroserv__log(&c->err, AEROSERV_LOG_WARNING,
-                          "coupled: step %ld: the first half of [%g, %g] broke down (%s): the interval kept at the "
-                          "cap as one step",
-                          c->nstep + 1, sa, sb, c->err.text);
-            return dual_substep(c, sa, sb, depth, 1, t);
-        }
-        if (st != AEROSERV_OK) return st;
-        return dual_substep(c, mid, sb, depth + 1, 0, t);
-    }
+    if (st == AEROSERV_ERR_NOT_CONVERGED && on_cap == AEROSERV_DUAL_CAP_UNDO) return st; /* not taken */
     if (st != AEROSERV_OK) {
         if (c->err.text[0] == '\0' || c->err.status != st)
             aeroserv__fail(&c->err, st, "coupled: %s", aeroserv_flow_last_error(c->flow));
         return st;
     }
-    if (!r.converged) t->capped++;
+    *capped = !r.converged;
     if (r.orders < t->orders) t->orders = r.orders;
     loads_of(c->flow, &sl);
     return bdf_correct(c, &sl, depth);
@@ -495,9 +473,11 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         memcpy(c->xs, c->xsk, (size_t)m * sizeof(double));
     } else {
-        dual_tally t = {0, HUGE_VAL, 0};
+        dual_tally t = {c, 0, HUGE_VAL};
+        aeroserv__halving hv = {dual_substep, &t, c->flow, c->dual_halvings, &c->halved, &c->err, "coupled",
+                                c->nstep + 1, 0};
         const double t0 = aeroserv_flow_get_time(c->flow);
-        st = dual_substep(c, 0.0, 1.0, 0, 0, &t);
+        st = aeroserv__halving_step(&hv);
         c->sa = 0.0;
         c->sb = 1.0;
         if (st != AEROSERV_OK) {
@@ -507,8 +487,8 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         }
         c->rep.inner = t.inner;
         c->rep.inner_orders = t.orders;
-        c->last_unconverged = t.capped > 0;
-        if (t.capped > 0) c->unconverged++;
+        c->last_unconverged = hv.capped > 0;
+        if (hv.capped > 0) c->unconverged++; /* the step counts once */
     }
     c->beta0 = c->beta1;
     memcpy(c->sv0, c->sv1, sizeof c->sv0);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "../common/common_internal.h"
+#include "halving.h"
 
 #define PI 3.14159265358979323846
 #define MAX_STEPS 20000000L
@@ -243,29 +244,25 @@ aeroserv_status aeroserv_forced_begin(aeroserv_forced *r)
     return AEROSERV_OK;
 }
 
-/* One dual-time (sub)step of size h; one that stops at the inner cap is not taken while
- * depth < dual_halvings (and keep is 0) but done as two halves (docs/theory.md §7.7); should
- * the first half break down before anything was taken, the step is done once more, kept at
- * the cap. *capped counts the (sub)steps kept at the cap. */
-static aeroserv_status dual_step(aeroserv_forced *r, double h, int depth, int keep, aeroserv_flow_dual_opts *o,
-                                 int *capped)
+/* The options of the run's dual-time steps, for dual_substep. */
+typedef struct forced_sub {
+    aeroserv_forced *r;
+    aeroserv_flow_dual_opts o;
+} forced_sub;
+
+/* One dual-time (sub)step over [sa, sb] of the step (an aeroserv__substep_fn, halving.h). */
+static aeroserv_status dual_substep(void *user, double sa, double sb, int depth, int on_cap, int *capped)
 {
+    (void)depth;
+    forced_sub *fs = user;
+    aeroserv_forced *r = fs->r;
     aeroserv_flow_dual_report drep;
     memset(&drep, 0, sizeof drep);
-    o->on_cap = !keep && depth < r->p.dual_halvings ? AEROSERV_DUAL_CAP_UNDO : AEROSERV_DUAL_CAP_KEEP;
-    const double t0 = aeroserv_flow_get_time(r->flow);
-    aeroserv_status st = aeroserv_flow_step_dual(r->flow, h, motion_cb, r, o, &drep);
+    fs->o.on_cap = on_cap;
+    r->def_status = AEROSERV_OK;
+    aeroserv_status st = aeroserv_flow_step_dual(r->flow, (sb - sa) * r->dt, motion_cb, r, &fs->o, &drep);
     r->inner_total += drep.inner;
-    if (st == AEROSERV_ERR_NOT_CONVERGED && o->on_cap == AEROSERV_DUAL_CAP_UNDO) {
-        r->halved++;
-        st = dual_step(r, 0.5 * h, depth + 1, 0, o, capped);
-        if ((st == AEROSERV_ERR_NONPHYSICAL || st == AEROSERV_ERR_BAD_MESH) && aeroserv_flow_get_time(r->flow) == t0) {
-            r->def_status = AEROSERV_OK;
-            return dual_step(r, h, depth, 1, o, capped);
-        }
-        return st == AEROSERV_OK ? dual_step(r, 0.5 * h, depth + 1, 0, o, capped) : st;
-    }
-    if (st == AEROSERV_OK && !drep.converged) (*capped)++;
+    *capped = st == AEROSERV_OK && !drep.converged;
     return st;
 }
 
@@ -283,16 +280,16 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
     aeroserv_status st;
     r->def_status = AEROSERV_OK;
     if (r->p.scheme == AEROSERV_COUPLED_DUAL) {
-        aeroserv_flow_dual_opts dopt;
-        aeroserv_flow_dual_opts_init(&dopt);
-        dopt.max_inner = r->p.dual_max_inner;
-        dopt.orders = r->p.dual_orders;
-        dopt.scheme = r->p.dual_scheme;
-        dopt.cfl = r->p.dual_cfl;
-        dopt.start = r->p.dual_start;
-        int capped = 0;
-        st = dual_step(r, r->dt, 0, 0, &dopt, &capped);
-        if (st == AEROSERV_OK && capped) r->unconverged++;
+        forced_sub fs = {r, {0}};
+        aeroserv_flow_dual_opts_init(&fs.o);
+        fs.o.max_inner = r->p.dual_max_inner;
+        fs.o.orders = r->p.dual_orders;
+        fs.o.scheme = r->p.dual_scheme;
+        fs.o.cfl = r->p.dual_cfl;
+        fs.o.start = r->p.dual_start;
+        aeroserv__halving hv = {dual_substep, &fs, r->flow, r->p.dual_halvings, &r->halved, &r->err, "forced", s, 0};
+        st = aeroserv__halving_step(&hv);
+        if (st == AEROSERV_OK && hv.capped) r->unconverged++; /* the step counts once */
     } else {
         st = aeroserv_flow_step(r->flow, r->dt, motion_cb, r);
     }
@@ -346,7 +343,6 @@ double aeroserv_forced_get_dt(const aeroserv_forced *r) { return r ? r->dt : 0.0
 double aeroserv_forced_get_stable_dt(const aeroserv_forced *r) { return r ? r->dt_stable : 0.0; }
 long aeroserv_forced_get_inner_total(const aeroserv_forced *r) { return r ? r->inner_total : 0; }
 long aeroserv_forced_get_unconverged(const aeroserv_forced *r) { return r ? r->unconverged : 0; }
-
 long aeroserv_forced_get_halved(const aeroserv_forced *r) { return r ? r->halved : 0; }
 long aeroserv_forced_get_spring_unconverged(const aeroserv_forced *r) { return r ? r->spring_unconverged : 0; }
 

@@ -105,28 +105,6 @@ static aeroserv_status place_grid(aeroserv_flow *f, aeroserv_flow_motion_fn moti
     return AEROSERV_OK;
 }
 
-/* The BDF2 coefficients of a step dt after one of dt_prev (docs/theory.md §7.7): with
- * r = dt / dt_prev, a = (1 + 2r)/(1 + r), b = 1 + r, c = r^2/(1 + r) in
- * (a V w - b Vn wn + c Vm1 wm1)/dt (r = 1: 3/2, 2, 1/2); BDF1 (1, 1, 0) without a previous
- * step, and where r is above 1 + sqrt 2, beyond which variable-step BDF2 is not zero-stable.
- * Returns the order. */
-static int bdf_coefficients(double dt, double dt_prev, double *a, double *b, double *c)
-{
-    if (dt_prev > 0 && fabs(dt_prev - dt) <= 1e-12 * dt) {
-        *a = 1.5, *b = 2.0, *c = 0.5;
-        return 2;
-    }
-    const double r = dt_prev > 0 ? dt / dt_prev : 0.0;
-    if (!(r > 0) || r > 1.0 + sqrt(2.0)) {
-        *a = 1.0, *b = 1.0, *c = 0.0;
-        return 1;
-    }
-    *a = (1.0 + 2.0 * r) / (1.0 + r);
-    *b = 1.0 + r;
-    *c = r * r / (1.0 + r);
-    return 2;
-}
-
 /* Put back the flow of the step's start (w0, x0, y0, vol0, the metrics of that grid and the
  * moment and hinge points, which the motion callback moved: ref0): a step that failed, or
  * one that stopped at its cap and is to be redone (on_cap undo). The time levels were not
@@ -209,7 +187,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
     const size_t nn = f->nn;
     /* BDF2, of variable step where the previous step had another size */
     double ca, cb, cc;
-    const int bdf2 = bdf_coefficients(dt, f->dt_prev, &ca, &cb, &cc) == 2;
+    const int bdf2 = aeroserv__bdf_coefficients(dt, f->dt_prev, &ca, &cb, &cc) == 2;
     const int moved_before = f->moving;
     const double ref0[4] = {f->ref_x, f->ref_y, f->hinge_x, f->hinge_y};
     if (!motion && f->moving) {
