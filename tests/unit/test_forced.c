@@ -153,6 +153,53 @@ static void test_slow_pitch(void **state)
 
 /* Refusals name the member; an explicit step above the stable one is refused; a deformer
  * hinge other than the flow's is refused. */
+/* A forced step that stops at the inner cap is redone as two halves (dual_halvings,
+ * docs/theory.md §7.7): with one inner iteration allowed every step of A (16 per cycle, one
+ * halving) stops at the cap and is done as two halves kept at the cap; A's history is, bit for
+ * bit, every second row of B (32 per cycle, no halving). */
+static void test_capped_step_halved(void **state)
+{
+    (void)state;
+    fixture xa, xb;
+    make(&xa, 1.0);
+    make(&xb, 1.0);
+    aeroserv_forced_params pa, pb;
+    params(&xa, &pa, 0.1, 2.0);
+    params(&xb, &pb, 0.1, 2.0);
+    pa.cycles = pb.cycles = 1;
+    pa.dual_max_inner = pb.dual_max_inner = 1;
+    pa.dual_orders = pb.dual_orders = 12;
+    pa.steps_per_cycle = 16;
+    pa.dual_halvings = 1;
+    pb.steps_per_cycle = 32;
+    pb.dual_halvings = 0;
+    aeroserv_forced *a = NULL, *b = NULL;
+    assert_int_equal(aeroserv_forced_create(&pa, &a), AEROSERV_OK);
+    assert_int_equal(aeroserv_forced_create(&pb, &b), AEROSERV_OK);
+    assert_int_equal(aeroserv_forced_run(a, NULL, NULL), AEROSERV_OK);
+    assert_int_equal(aeroserv_forced_run(b, NULL, NULL), AEROSERV_OK);
+    for (long k = 1; k <= 16; k++) {
+        aeroserv_forced_row ra, rb;
+        assert_int_equal(aeroserv_forced_get_row(a, k, &ra), AEROSERV_OK);
+        assert_int_equal(aeroserv_forced_get_row(b, 2 * k, &rb), AEROSERV_OK);
+        if (k == 16)
+            print_message("forced, 16 steps halved / 32 half steps: t %.15g / %.15g, C_l %.12g / %.12g; halved %ld, "
+                          "unconverged %ld / %ld\n",
+                          ra.t, rb.t, ra.cl, rb.cl, aeroserv_forced_get_halved(a), aeroserv_forced_get_unconverged(a),
+                          aeroserv_forced_get_unconverged(b));
+        assert_true(ra.t == rb.t && ra.alpha == rb.alpha);
+        assert_true(ra.cl == rb.cl && ra.cm == rb.cm && ra.cd == rb.cd);
+    }
+    assert_int_equal(aeroserv_forced_get_halved(a), 16);
+    assert_int_equal(aeroserv_forced_get_halved(b), 0);
+    assert_int_equal(aeroserv_forced_get_unconverged(a), 16); /* steps, not halves */
+    assert_int_equal(aeroserv_forced_get_unconverged(b), 32);
+    aeroserv_forced_destroy(a);
+    aeroserv_forced_destroy(b);
+    unmake(&xa);
+    unmake(&xb);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -204,6 +251,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_slow_pitch),
+        cmocka_unit_test(test_capped_step_halved),
         cmocka_unit_test(test_refusals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
