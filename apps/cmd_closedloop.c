@@ -52,6 +52,7 @@ typedef struct cl_ckpt {
 typedef struct cl_result {
     aeroserv_adaptive_sample *s;
     aeroserv_adaptive_step_record *w;
+    aeroserv_step_convergence *conv; /* nw: how each step's inner iterations went */
     long ns, nw;
     aeroserv_status status;
     char msg[2048];
@@ -256,7 +257,8 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     }
     r->s = malloc((size_t)g->samples * sizeof *r->s);
     r->w = malloc((size_t)(g->samples * g->nps) * sizeof *r->w);
-    if (!r->s || !r->w) {
+    r->conv = malloc((size_t)(g->samples * g->nps) * sizeof *r->conv);
+    if (!r->s || !r->w || !r->conv) {
         app_error("out of memory (%ld samples of %ld steps)", g->samples, g->nps);
         goto out;
     }
@@ -298,7 +300,11 @@ static int run_loop(const aeroserv_case *c, cl_cfg *g, int open_loop, const cl_c
     r->env = res.envelope;
     r->loads = res.loads;
     for (long k = 0; k < r->ns; k++) aeroserv_adaptive_get_sample(ad, k, &r->s[k]);
-    for (long i = 0; i < r->nw; i++) aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
+    for (long i = 0; i < r->nw; i++) {
+        aeroserv_adaptive_get_step_record(ad, i, &r->w[i]);
+        r->conv[i].struct_size = sizeof r->conv[i];
+        if (aeroserv_adaptive_get_step_convergence(ad, i, &r->conv[i]) != AEROSERV_OK) r->conv[i].known = 0;
+    }
     if (ens && aeroserv_closedloop_ensemble_add_run(ens, run, rc == 1, r->wall_s) != AEROSERV_OK) {
         app_error("%s: %s", label, aeroserv_closedloop_ensemble_last_error(ens));
         rc = -1;
@@ -315,6 +321,7 @@ static void result_free(cl_result *r)
 {
     free(r->s);
     free(r->w);
+    free(r->conv);
 }
 
 static const char *phase_name(int ph)
@@ -362,12 +369,16 @@ static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, con
     fprintf(f.f, "step,t,omega_t_over_2pi,h_over_b,alpha_deg,beta_deg,command_deg,y,y_filtered");
     if (o) fprintf(f.f, ",h_over_b_open,alpha_deg_open,y_filtered_open");
     fprintf(f.f, ",ch,beta_rate_deg,torque_coeff,power_coeff,beta_actuator_deg");
+    out_conv_header(f.f, "");
+    if (o) out_conv_header(f.f, "_open");
     fputc('\n', f.f);
     fprintf(f.f, "0,0,0.00000000,0,0,0,0,%.10g,%.10g", r->ns ? r->s[0].y : 0.0, r->ns ? r->s[0].y_filtered : 0.0);
     if (o) fprintf(f.f, ",0,0,%.10g", o->ns ? o->s[0].y_filtered : 0.0);
     /* at rest: the kinematic flap's torque balances eta C_h; the servo's spring is unstretched */
     const double tq0 = r->ns && !g->sp.flap_servo ? -g->sp.eta * r->s[0].ch : 0.0;
     fprintf(f.f, ",%.10g,0,%.10g,0,0", r->ns ? r->s[0].ch : 0.0, tq0);
+    out_conv_row(f.f, NULL);
+    if (o) out_conv_row(f.f, NULL);
     fputc('\n', f.f);
     for (long i = 0; i < r->nw; i++) {
         const aeroserv_adaptive_step_record *w = &r->w[i];
@@ -379,6 +390,8 @@ static int write_steps(const char *dir, const cl_cfg *g, const cl_result *r, con
             fprintf(f.f, ",,,");
         fprintf(f.f, ",%.10g,%.10g,%.10g,%.10g,%.10g", w->ch, w->beta_rate / DEG, w->torque,
                 w->torque * w->actuator_rate, w->beta_actuator / DEG);
+        out_conv_row(f.f, &r->conv[i]);
+        if (o) out_conv_row(f.f, i < o->nw ? &o->conv[i] : NULL);
         fputc('\n', f.f);
     }
     return out_close(&f);
@@ -536,6 +549,15 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
         ADD("  dual time      open loop: %.1f inner iterations per step on average; %ld redone as two halves; %ld "
             "of %ld steps stopped at the cap unconverged\n",
             op->nw ? (double)op->inner_total / (double)op->nw : 0.0, op->halved, op->unconverged, op->nw);
+    for (int k = 0; g->dual && k < (op ? 2 : 1); k++) {
+        const cl_result *q = k ? op : r;
+        long ent = 0;
+        for (long i = 0; i < q->nw; i++) ent += q->conv[i].known ? q->conv[i].entropy_redone : 0;
+        if (ent > 0)
+            ADD("  entropy        %s%ld steps (or halves) redone with the JST switch of the iterate: their converged "
+                "state had lost entropy (an expansion shock; docs/theory.md 7.3)\n",
+                k ? "open loop: " : "", ent);
+    }
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
         "sample %ld\n",
         g->ap.n_modes, g->ap.lambda, g->ap.r_u, g->ap.learning_samples, g->ap.random_amplitude / DEG, g->ap.seed,

@@ -83,13 +83,19 @@ static int write_history(const char *dir, const aeroserv_forced *run, double per
 {
     out_file o;
     if (!out_open(&o, dir, "forced_history.csv")) return -1;
-    fprintf(o.f, "t,omega_t_over_2pi,alpha_deg,h_over_b,beta_deg,cl,cd,cm,ch\n");
+    fprintf(o.f, "t,omega_t_over_2pi,alpha_deg,h_over_b,beta_deg,cl,cd,cm,ch");
+    out_conv_header(o.f, "");
+    fputc('\n', o.f);
     const long n = aeroserv_forced_get_step_count(run);
     for (long s = 1; s <= n; s++) {
         aeroserv_forced_row v;
         aeroserv_forced_get_row(run, s, &v);
-        fprintf(o.f, "%.10g,%.8f,%.10g,%.10g,%.10g,%.12g,%.12g,%.12g,%.12g\n", v.t, v.t / period, v.alpha / DEG, v.h,
+        fprintf(o.f, "%.10g,%.8f,%.10g,%.10g,%.10g,%.12g,%.12g,%.12g,%.12g", v.t, v.t / period, v.alpha / DEG, v.h,
                 v.beta / DEG, v.cl, v.cd, v.cm, v.ch);
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        if (aeroserv_forced_get_step_convergence(run, s, &c) != AEROSERV_OK) c.known = 0;
+        out_conv_row(o.f, &c);
+        fputc('\n', o.f);
     }
     return out_close(&o);
 }
@@ -292,6 +298,17 @@ int cmd_forced(const app_options *o)
             fp.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
             (double)aeroserv_forced_get_inner_total(run) / (double)total, fp.dual_max_inner, fp.dual_orders,
             aeroserv_forced_get_halved(run), unconverged, total);
+    if (dual) {
+        long ent = 0;
+        for (long s = 1; s <= aeroserv_forced_get_step_count(run); s++) {
+            aeroserv_step_convergence sc = {.struct_size = sizeof sc};
+            if (aeroserv_forced_get_step_convergence(run, s, &sc) == AEROSERV_OK) ent += sc.entropy_redone;
+        }
+        if (ent > 0)
+            ADD("  entropy        %ld steps (or halves) redone with the JST switch of the iterate: their converged "
+                "state had lost entropy (an expansion shock; docs/theory.md 7.3)\n",
+                ent);
+    }
     else
         ADD("  scheme         explicit five-stage Runge-Kutta (the paper's)\n");
     if (start_steady)

@@ -298,12 +298,18 @@ static int write_history(const char *dir, const ol_run *r)
 {
     out_file o;
     if (!out_open(&o, dir, "openloop_history.csv")) return -1;
-    fprintf(o.f, "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch\n");
+    fprintf(o.f, "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch");
+    out_conv_header(o.f, "");
+    fputc('\n', o.f);
     for (size_t k = 0; k < r->rows; k++) {
         double v[OL_NCOL];
         ol_row(r, (long)k, v);
-        fprintf(o.f, "%.10g,%.8f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", v[OL_T], v[OL_WT], v[OL_H], v[OL_ALPHA],
+        fprintf(o.f, "%.10g,%.8f,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g", v[OL_T], v[OL_WT], v[OL_H], v[OL_ALPHA],
                 v[OL_BETA], v[OL_CL], v[OL_CM], v[OL_CH]);
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        if (aeroserv_openloop_get_step_convergence(r->ol, (long)k, &c) != AEROSERV_OK) c.known = 0;
+        out_conv_row(o.f, &c);
+        fputc('\n', o.f);
     }
     return out_close(&o);
 }
@@ -462,6 +468,18 @@ int cmd_openloop(const app_options *o)
             cfg.dual_scheme == AEROSERV_STEADY_NEWTON ? "Newton-Krylov" : "LU-SGS",
             run.rows > 1 ? (double)run.inner_total / (double)(run.rows - 1) : 0.0, cfg.max_inner, cfg.orders,
             run.halved, run.unconverged, run.rows > 1 ? (long)run.rows - 1 : 0L);
+    if (cfg.dual && run.ol) {
+        long ent = 0;
+        for (size_t k = 1; k < run.rows; k++) {
+            aeroserv_step_convergence sc = {.struct_size = sizeof sc};
+            if (aeroserv_openloop_get_step_convergence(run.ol, (long)k, &sc) == AEROSERV_OK && sc.known)
+                ent += sc.entropy_redone;
+        }
+        if (ent > 0)
+            ADD("  entropy        %ld steps (or halves) redone with the JST switch of the iterate: their converged "
+                "state had lost entropy (an expansion shock; docs/theory.md 7.3)\n",
+                ent);
+    }
     else
         ADD("  scheme         explicit five-stage Runge-Kutta, flow and structure in the same stages (the paper's)\n");
     if (run.restart_path)

@@ -136,3 +136,16 @@ int out_plot_cp(const out_wall *w, double cp_star, const char *dir, const char *
     free(s);
     return rc;
 }
+
+void out_conv_header(FILE *f, const char *suffix)
+{
+    fprintf(f, ",inner%s,inner_orders%s,at_cap%s,halved%s,entropy_redone%s", suffix, suffix, suffix, suffix, suffix);
+}
+
+void out_conv_row(FILE *f, const aeroserv_step_convergence *c)
+{
+    if (c && c->known)
+        fprintf(f, ",%d,%.4f,%d,%d,%d", c->inner, c->orders, c->at_cap, c->halved, c->entropy_redone);
+    else
+        fprintf(f, ",,,,,");
+}

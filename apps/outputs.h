@@ -33,6 +33,12 @@ typedef struct out_wall {
 int out_wall_get(const aeroserv_flow *flow, const aeroserv_mesh *mesh, out_wall *w);
 void out_wall_free(out_wall *w);
 
+/* The columns of a step's convergence in a history CSV (docs/cases.md): the header's
+ * ",inner<sfx>,inner_orders<sfx>,at_cap<sfx>,halved<sfx>,entropy_redone<sfx>", and a row's values, empty where
+ * the step's record is not known (step 0, the steps before a restart). */
+void out_conv_header(FILE *f, const char *suffix);
+void out_conv_row(FILE *f, const aeroserv_step_convergence *c);
+
 /* "0.5123" or "none". */
 void out_format_x(double x, char *buf, size_t size);
 

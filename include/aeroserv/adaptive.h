@@ -385,6 +385,20 @@ AEROSERV_API aeroserv_status aeroserv_adaptive_get_sample(const aeroserv_adaptiv
 AEROSERV_API aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, long i,
                                                                aeroserv_adaptive_step_record *rec);
 
+/**
+ * @brief How the inner iterations of flow step @p i (0 = the first step) went: the record
+ *        to find the steps that stopped at the cap (known = 0 for the steps restored from a
+ *        checkpoint, which does not keep them).
+ * @param[in]  a  the loop.
+ * @param[in]  i  step index, 0 .. aeroserv_adaptive_get_step_count() - 1.
+ * @param[out] sc the record (set sc->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL pointer, struct_size too small);
+ *         AEROSERV_ERR_OUT_OF_RANGE (@p i not recorded yet).
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_adaptive_get_step_convergence(const aeroserv_adaptive *a, long i,
+                                                                    aeroserv_step_convergence *sc);
+
 /** @brief The verdict of a closed (or open) loop on its pitch envelope. */
 typedef enum aeroserv_adaptive_verdict {
     AEROSERV_ADAPTIVE_SUPPRESSED = 0,     /**< the envelope halved after the disturbance and stays below half */

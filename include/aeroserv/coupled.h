@@ -113,6 +113,35 @@ AEROSERV_API long aeroserv_coupled_get_spring_unconverged(const aeroserv_coupled
  *         dual_max_inner short of it (0). @param[in] c handle (NULL: 0). @since 0.3 */
 AEROSERV_API int aeroserv_coupled_last_step_converged(const aeroserv_coupled *c);
 
+/** @brief How one step's inner iterations went: what a run records for each of its steps
+ *         (aeroserv_openloop_get_step_convergence(), aeroserv_forced_get_step_convergence(),
+ *         aeroserv_adaptive_get_step_convergence()), so that the steps that stopped at the cap
+ *         can be found, not only counted (docs/theory.md §7.7). @since 0.3 */
+typedef struct aeroserv_step_convergence {
+    size_t struct_size; /**< set by the caller to sizeof; the library writes only fields inside it */
+    int known;          /**< 1 when recorded; 0 for step 0 and for the steps restored from a checkpoint
+                             (which does not keep them) */
+    int inner;          /**< inner iterations of the step, its attempts redone as halves included
+                             (0 for the explicit scheme) */
+    double orders;      /**< residual drop reached by the step's last (sub)step (0 explicit) */
+    int at_cap;         /**< 1 when a (sub)step of it was kept at dual_max_inner short of dual_orders */
+    int halved;         /**< (sub)steps of it that stopped at the cap and were redone as two halves */
+    int entropy_redone; /**< (sub)steps of it whose converged state lost entropy (an expansion shock)
+                             and were done again with the JST switch of the iterate
+                             (aeroserv_flow_get_entropy_redo_total(), docs/theory.md §7.3) */
+} aeroserv_step_convergence;
+
+/**
+ * @brief How the last step's inner iterations went (all fields 0 but struct_size and known = 0
+ *        before the first step).
+ * @param[in] c handle. @param[out] sc record (set sc->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size below that of struct_size
+ *         and known).
+ * @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_coupled_get_step_convergence(const aeroserv_coupled *c,
+                                                                   aeroserv_step_convergence *sc);
+
 /** @brief Defaults. @param[out] p parameters. @since 0.1 */
 AEROSERV_API void aeroserv_coupled_params_init(aeroserv_coupled_params *p);
 

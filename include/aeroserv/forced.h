@@ -175,6 +175,17 @@ AEROSERV_API long aeroserv_forced_get_spring_unconverged(const aeroserv_forced *
 AEROSERV_API aeroserv_status aeroserv_forced_get_row(const aeroserv_forced *r, long step, aeroserv_forced_row *row);
 
 /**
+ * @brief How the inner iterations of step @p step (1 .. aeroserv_forced_get_step_count())
+ *        went: the record to find the steps that stopped at the cap.
+ * @param[in] r run. @param[in] step step number. @param[out] sc record (set sc->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small);
+ *         AEROSERV_ERR_OUT_OF_RANGE (not recorded).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_forced_get_step_convergence(const aeroserv_forced *r, long step,
+                                                                  aeroserv_step_convergence *sc);
+
+/**
  * @brief The first harmonic of C_l, C_m and C_h over cycle @p cycle (0-based; the steps
  *        cycle·N+1 .. (cycle+1)·N), by Fourier projection on the N samples of the cycle.
  * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small);

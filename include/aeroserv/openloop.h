@@ -182,6 +182,18 @@ AEROSERV_API aeroserv_status aeroserv_openloop_get_row(const aeroserv_openloop *
                                                        aeroserv_openloop_row *row);
 
 /**
+ * @brief How the inner iterations of step @p step (1 .. the steps done) went: the record to
+ *        find the steps that stopped at the cap (step 0, and the steps before a restart,
+ *        have known = 0).
+ * @param[in] r run. @param[in] step step number. @param[out] sc record (set sc->struct_size first).
+ * @return AEROSERV_OK; AEROSERV_ERR_INVALID_ARG (NULL, struct_size too small);
+ *         AEROSERV_ERR_OUT_OF_RANGE (a step not done).
+ * @note Const getter. @since 0.3
+ */
+AEROSERV_API aeroserv_status aeroserv_openloop_get_step_convergence(const aeroserv_openloop *r, long step,
+                                                                    aeroserv_step_convergence *sc);
+
+/**
  * @brief What the run did so far, and the classification of its pitch history
  *        (aeroserv_identify_classify() on the history, decimated to at most about 64 samples
  *        per pitch period) and of every mode; also after a failed step (a breakdown), whose

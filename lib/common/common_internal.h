@@ -33,6 +33,12 @@
 /* A step at the cap is redone as two halves, up to three times deep (docs/theory.md §7.7) */
 #define AEROSERV__DUAL_HALVINGS 3
 #define AEROSERV__MAX_HALVINGS 4 /* dual_halvings at most */
+/* A dual-time step whose converged state's least entropy p/rho^gamma fell below this
+ * fraction of the freestream's, and below AEROSERV__ENTROPY_DROP times the least of the
+ * step's start, is not physical (an expansion shock that a held JST switch let through) and
+ * is redone with the switch of the iterate (docs/theory.md §7.3) */
+#define AEROSERV__ENTROPY_FLOOR 0.8
+#define AEROSERV__ENTROPY_DROP 0.9
 
 /* The BDF coefficients of a step dt after one of dt_prev, for the flow and the coupled
  * structure alike (docs/theory.md §7.7): with r = dt / dt_prev, a = (1 + 2r)/(1 + r),

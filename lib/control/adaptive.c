@@ -16,6 +16,7 @@
 #include "aeroserv/structure.h"
 #include "../common/bytes_internal.h"
 #include "../coupling/coupled_checkpoint.h"
+#include "../coupling/stepconv.h"
 #include "control_internal.h"
 
 #define PI 3.14159265358979323846
@@ -47,6 +48,7 @@ struct aeroserv_adaptive {
     double *theta, *phi, *x, *K;
     aeroserv_adaptive_sample *samples;
     aeroserv_adaptive_step_record *steps;
+    aeroserv_step_convergence *conv; /* cap_steps: how each step's inner iterations went (not checkpointed) */
     long cap_samples, cap_steps;
     double *part;                /* checkpoint: one part's state (the longest of the four) */
     int servo;                   /* the structure's flap is a servo's: the actuator drives its reference */
@@ -206,6 +208,7 @@ void aeroserv_adaptive_destroy(aeroserv_adaptive *a)
     free(a->theta);
     free(a->samples);
     free(a->steps);
+    free(a->conv);
     free(a->part);
     free(a);
 }
@@ -343,7 +346,8 @@ aeroserv_status aeroserv_adaptive_create(const aeroserv_adaptive_params *pp, aer
     a->theta = aeroserv__calloc_array((size_t)(2 * a->n_theta + 2 * a->n_state), sizeof(double));
     a->samples = aeroserv__calloc_array((size_t)a->cap_samples, sizeof *a->samples);
     a->steps = aeroserv__calloc_array((size_t)a->cap_steps, sizeof *a->steps);
-    if (!a->theta || !a->samples || !a->steps) {
+    a->conv = aeroserv__calloc_array((size_t)a->cap_steps, sizeof *a->conv);
+    if (!a->theta || !a->samples || !a->steps || !a->conv) {
         st = aeroserv__fail(&err, AEROSERV_ERR_NO_MEMORY, "adaptive: out of memory (%ld samples, %ld steps)",
                             a->cap_samples, a->cap_steps);
         goto fail;
@@ -665,6 +669,8 @@ aeroserv_status aeroserv_adaptive_step(aeroserv_adaptive *a)
     }
     if ((st = measure(a)) != AEROSERV_OK) return st;
     aeroserv_adaptive_step_record *s = &a->steps[a->nstep];
+    a->conv[a->nstep].struct_size = sizeof a->conv[a->nstep];
+    aeroserv_coupled_get_step_convergence(a->cpl, &a->conv[a->nstep]);
     double q[3] = {0, 0, 0};
     aeroserv_coupled_get_state(a->cpl, q, NULL);
     a->nstep++;
@@ -726,6 +732,13 @@ aeroserv_status aeroserv_adaptive_get_step_record(const aeroserv_adaptive *a, lo
     if (i < 0 || i >= a->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
     *rec = a->steps[i];
     return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_adaptive_get_step_convergence(const aeroserv_adaptive *a, long i, aeroserv_step_convergence *sc)
+{
+    if (!a || !sc) return AEROSERV_ERR_INVALID_ARG;
+    if (i < 0 || i >= a->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
+    return aeroserv__stepconv_copy(&a->conv[i], sc);
 }
 
 /* ---- checkpoint: the loop's state as the user blob of a coupled checkpoint ------------
@@ -1149,6 +1162,7 @@ static void apply_blob(void *user, const unsigned char *b, size_t n)
         s->beta_actuator = rf(&r);
         for (int j = 0; j < a->n_theta; j++) s->theta[j] = rf(&r);
     }
+    memset(a->conv, 0, (size_t)a->cap_steps * sizeof *a->conv); /* not kept by the checkpoint */
     for (long i = 0; i < nw; i++) {
         aeroserv_adaptive_step_record *s = &a->steps[i];
         s->step = (long)ri(&r);

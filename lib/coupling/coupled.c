@@ -8,6 +8,7 @@
 #include "coupled_internal.h"
 #include "coupled_setup.h"
 #include "halving.h"
+#include "stepconv.h"
 #include "aeroserv/coupled.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/structure.h"
@@ -36,6 +37,12 @@ long aeroserv_coupled_get_halved(const aeroserv_coupled *c) { return c ? c->halv
 long aeroserv_coupled_get_spring_unconverged(const aeroserv_coupled *c) { return c ? c->spring_unconverged : 0; }
 
 int aeroserv_coupled_last_step_converged(const aeroserv_coupled *c) { return c && !c->last_unconverged; }
+
+aeroserv_status aeroserv_coupled_get_step_convergence(const aeroserv_coupled *c, aeroserv_step_convergence *sc)
+{
+    if (!c) return AEROSERV_ERR_INVALID_ARG;
+    return aeroserv__stepconv_copy(&c->last_conv, sc);
+}
 
 void aeroserv_coupled_destroy(aeroserv_coupled *c)
 {
@@ -194,6 +201,7 @@ aeroserv_status aeroserv_coupled_create(const aeroserv_coupled_params *p, aerose
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "coupled: out of memory");
         goto fail;
     }
+    c->last_conv.struct_size = sizeof c->last_conv;
     c->err = e;
     c->flow = p->flow;
     c->st = p->structure;
@@ -472,8 +480,14 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
             return st;
         }
         memcpy(c->xs, c->xsk, (size_t)m * sizeof(double));
+        c->last_conv.inner = 0;
+        c->last_conv.orders = 0;
+        c->last_conv.at_cap = 0;
+        c->last_conv.halved = 0;
+        c->last_conv.entropy_redone = 0;
     } else {
         dual_tally t = {c, 0, HUGE_VAL};
+        const long halved0 = c->halved, entropy0 = aeroserv_flow_get_entropy_redo_total(c->flow);
         aeroserv__halving hv = {dual_substep, &t, c->flow, c->dual_halvings, &c->halved, &c->err, "coupled",
                                 c->nstep + 1, 0};
         const double t0 = aeroserv_flow_get_time(c->flow);
@@ -489,7 +503,13 @@ aeroserv_status aeroserv_coupled_step(aeroserv_coupled *c)
         c->rep.inner_orders = t.orders;
         c->last_unconverged = hv.capped > 0;
         if (hv.capped > 0) c->unconverged++; /* the step counts once */
+        c->last_conv.inner = t.inner;
+        c->last_conv.orders = t.orders;
+        c->last_conv.at_cap = hv.capped > 0;
+        c->last_conv.halved = (int)(c->halved - halved0);
+        c->last_conv.entropy_redone = (int)(aeroserv_flow_get_entropy_redo_total(c->flow) - entropy0);
     }
+    c->last_conv.known = 1;
     c->beta0 = c->beta1;
     memcpy(c->sv0, c->sv1, sizeof c->sv0);
     c->nstep++;

@@ -22,6 +22,7 @@ struct aeroserv_coupled {
     long unconverged;                      /* dual steps that stopped at the inner cap */
     long spring_unconverged;               /* grid moves whose flap-spring solve stopped at its cap */
     int last_unconverged;                  /* the last step did */
+    aeroserv_step_convergence last_conv;   /* how the last step's inner iterations went */
     double xs[6], xs0[6], xsk[6], xsm1[6]; /* (q, q'): now, step start, stage, previous level */
     int prev_level;                        /* dual: 0 no x^{n-1} (BDF1); k >= 1: x^{n-1} lies dt / 2^(k-1)
                                               back (the last step was halved k - 1 times) */

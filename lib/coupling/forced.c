@@ -7,6 +7,7 @@
 
 #include "../common/common_internal.h"
 #include "halving.h"
+#include "stepconv.h"
 
 #define PI 3.14159265358979323846
 #define MAX_STEPS 20000000L
@@ -26,6 +27,7 @@ struct aeroserv_forced {
     double dt, dt_stable;
     aeroserv_status def_status;      /* the deformer's latest failure in a step */
     aeroserv_forced_row *hist;       /* total rows: step s at s - 1 */
+    aeroserv_step_convergence *conv; /* total: how step s's inner iterations went, at s - 1 */
 };
 
 void aeroserv_forced_params_init(aeroserv_forced_params *p)
@@ -48,6 +50,7 @@ void aeroserv_forced_destroy(aeroserv_forced *r)
     if (!r) return;
     free(r->gx);
     free(r->hist);
+    free(r->conv);
     free(r);
 }
 
@@ -235,7 +238,8 @@ aeroserv_status aeroserv_forced_begin(aeroserv_forced *r)
                                     "forced: %ld cycles of %ld steps: too many steps (at most %ld)", r->p.cycles, spc,
                                     MAX_STEPS);
     r->hist = aeroserv__malloc_array((size_t)(r->p.cycles * spc), sizeof *r->hist);
-    if (!r->hist) return aeroserv__fail(&r->err, AEROSERV_ERR_NO_MEMORY, "forced: out of memory");
+    r->conv = aeroserv__calloc_array((size_t)(r->p.cycles * spc), sizeof *r->conv);
+    if (!r->hist || !r->conv) return aeroserv__fail(&r->err, AEROSERV_ERR_NO_MEMORY, "forced: out of memory");
     r->spc = spc;
     r->total = r->p.cycles * spc;
     r->dt = dt;
@@ -248,6 +252,8 @@ aeroserv_status aeroserv_forced_begin(aeroserv_forced *r)
 typedef struct forced_sub {
     aeroserv_forced *r;
     aeroserv_flow_dual_opts o;
+    int inner;     /* the step's inner iterations, its halves and redone attempts included */
+    double orders; /* the last (sub)step's residual drop */
 } forced_sub;
 
 /* One dual-time (sub)step over [sa, sb] of the step (an aeroserv__substep_fn, halving.h). */
@@ -262,6 +268,8 @@ static aeroserv_status dual_substep(void *user, double sa, double sb, int depth,
     r->def_status = AEROSERV_OK;
     aeroserv_status st = aeroserv_flow_step_dual(r->flow, (sb - sa) * r->dt, motion_cb, r, &fs->o, &drep);
     r->inner_total += drep.inner;
+    fs->inner += drep.inner;
+    fs->orders = drep.orders;
     *capped = st == AEROSERV_OK && !drep.converged;
     return st;
 }
@@ -279,8 +287,9 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
     const double period = 2.0 * PI / r->p.omega;
     aeroserv_status st;
     r->def_status = AEROSERV_OK;
+    aeroserv_step_convergence conv = {sizeof conv, 1, 0, 0.0, 0, 0, 0};
     if (r->p.scheme == AEROSERV_COUPLED_DUAL) {
-        forced_sub fs = {r, {0}};
+        forced_sub fs = {r, {0}, 0, 0.0};
         aeroserv_flow_dual_opts_init(&fs.o);
         fs.o.max_inner = r->p.dual_max_inner;
         fs.o.orders = r->p.dual_orders;
@@ -288,8 +297,14 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
         fs.o.cfl = r->p.dual_cfl;
         fs.o.start = r->p.dual_start;
         aeroserv__halving hv = {dual_substep, &fs, r->flow, r->p.dual_halvings, &r->halved, &r->err, "forced", s, 0};
+        const long halved0 = r->halved, entropy0 = aeroserv_flow_get_entropy_redo_total(r->flow);
         st = aeroserv__halving_step(&hv);
         if (st == AEROSERV_OK && hv.capped) r->unconverged++; /* the step counts once */
+        conv.inner = fs.inner;
+        conv.orders = fs.orders;
+        conv.at_cap = hv.capped > 0;
+        conv.halved = (int)(r->halved - halved0);
+        conv.entropy_redone = (int)(aeroserv_flow_get_entropy_redo_total(r->flow) - entropy0);
     } else {
         st = aeroserv_flow_step(r->flow, r->dt, motion_cb, r);
     }
@@ -317,6 +332,7 @@ aeroserv_status aeroserv_forced_step(aeroserv_forced *r)
     row->cd = L.cd;
     row->cm = L.cm;
     row->ch = L.ch;
+    r->conv[s - 1] = conv;
     r->nstep = s;
     return AEROSERV_OK;
 }
@@ -352,6 +368,13 @@ aeroserv_status aeroserv_forced_get_row(const aeroserv_forced *r, long step, aer
     if (step < 1 || step > r->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
     *row = r->hist[step - 1];
     return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_forced_get_step_convergence(const aeroserv_forced *r, long step, aeroserv_step_convergence *sc)
+{
+    if (!r || !sc) return AEROSERV_ERR_INVALID_ARG;
+    if (step < 1 || step > r->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
+    return aeroserv__stepconv_copy(&r->conv[step - 1], sc);
 }
 
 /* Fourier projection of one load over the n samples of a cycle at omega tau. */

@@ -10,6 +10,7 @@
 #include "../common/bytes_internal.h"
 #include "../common/common_internal.h"
 #include "coupled_setup.h"
+#include "stepconv.h"
 #include "aeroserv/checkpoint.h"
 #include "aeroserv/deform.h"
 #include "aeroserv/openloop.h"
@@ -29,6 +30,7 @@ struct aeroserv_openloop {
     long inner_total, unconverged, unconverged0;
     aeroserv_status failed; /* sticky: a step failed */
     double *hist;           /* (total + 1) rows of NCOL */
+    aeroserv_step_convergence *conv; /* (total + 1): how each step's inner iterations went (not checkpointed) */
 };
 
 void aeroserv_openloop_params_init(aeroserv_openloop_params *p)
@@ -133,7 +135,8 @@ aeroserv_status aeroserv_openloop_create(const aeroserv_openloop_params *p, aero
     }
     r->total = tot < 1 ? 1 : (long)tot;
     r->hist = malloc((size_t)(r->total + 1) * NCOL * sizeof *r->hist);
-    if (!r->hist) {
+    r->conv = calloc((size_t)(r->total + 1), sizeof *r->conv);
+    if (!r->hist || !r->conv) {
         st = aeroserv__fail(&e, AEROSERV_ERR_NO_MEMORY, "openloop: out of memory (%ld steps)", r->total);
         goto fail;
     }
@@ -164,6 +167,7 @@ fail:
     if (r) {
         aeroserv_coupled_destroy(r->cpl);
         free(r->hist);
+        free(r->conv);
         free(r);
     }
     return st;
@@ -174,6 +178,7 @@ void aeroserv_openloop_destroy(aeroserv_openloop *r)
     if (!r) return;
     aeroserv_coupled_destroy(r->cpl);
     free(r->hist);
+    free(r->conv);
     free(r);
 }
 
@@ -198,6 +203,8 @@ aeroserv_status aeroserv_openloop_step(aeroserv_openloop *r)
     r->unconverged = r->unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
     r->nstep = s;
     record(r, s);
+    r->conv[s].struct_size = sizeof r->conv[s];
+    aeroserv_coupled_get_step_convergence(r->cpl, &r->conv[s]);
     return AEROSERV_OK;
 }
 
@@ -233,6 +240,16 @@ aeroserv_status aeroserv_openloop_get_row(const aeroserv_openloop *r, long step,
     row->cm = v[5];
     row->ch = v[6];
     return AEROSERV_OK;
+}
+
+aeroserv_status aeroserv_openloop_get_step_convergence(const aeroserv_openloop *r, long step,
+                                                       aeroserv_step_convergence *sc)
+{
+    if (!r || !sc) return AEROSERV_ERR_INVALID_ARG;
+    if (step < 0 || step > r->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
+    aeroserv_step_convergence c = r->conv[step];
+    c.struct_size = sizeof c;
+    return aeroserv__stepconv_copy(&c, sc);
 }
 
 /* Whether the record grew: the peak |h/b| or |alpha| over its last quarter at least five
@@ -405,6 +422,7 @@ aeroserv_status aeroserv_openloop_checkpoint_read(aeroserv_openloop *r, const ch
     }
     const size_t nv = (size_t)(step + 1) * NCOL;
     for (size_t k = 0; k < nv; k++) r->hist[k] = double_of(get_u64(b + OL_HEAD + 8 * k));
+    memset(r->conv, 0, (size_t)(r->total + 1) * sizeof *r->conv); /* not kept by the checkpoint */
     r->nstep = (long)step;
     r->inner_total = (long)get_u64(b + 32);
     r->unconverged = r->unconverged0 = (long)get_u64(b + 40);

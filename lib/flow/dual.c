@@ -51,6 +51,34 @@ static int extrapolate(aeroserv_flow *f, double dt)
 
 /* The largest |R_rho| / V over the nodes (the max norm of what aeroserv__flow_rms_density
  * measures). */
+/* The least entropy p/rho^gamma of a state over the freestream's (docs/theory.md §7.3); the
+ * lowest node of the least in *at when at is not NULL. */
+static double entropy_min(const aeroserv_flow *f, double *const w[AEROSERV__NV], long *at)
+{
+    const double g = f->gamma, g1 = g - 1.0, sinf = f->pinf / pow(f->winf[0], g);
+    const long nn = (long)f->nn;
+    double m = HUGE_VAL;
+    const int nt = aeroserv__flow_threads(f);
+    (void)nt;
+    AEROSERV__OMP(omp parallel for num_threads(nt) schedule(static) reduction(min : m))
+    for (long i = 0; i < nn; i++) {
+        const double r = w[0][i], mx = w[1][i], my = w[2][i];
+        const double s = g1 * (w[3][i] - 0.5 * (mx * mx + my * my) / r) / pow(r, g);
+        if (s < m) m = s;
+    }
+    if (at) {
+        *at = 0;
+        for (long i = 0; i < nn; i++) {
+            const double r = w[0][i], mx = w[1][i], my = w[2][i];
+            if (g1 * (w[3][i] - 0.5 * (mx * mx + my * my) / r) / pow(r, g) == m) {
+                *at = i;
+                break;
+            }
+        }
+    }
+    return m / sinf;
+}
+
 static double max_density_residual(const aeroserv_flow *f)
 {
     double m = 0;
@@ -244,6 +272,7 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0, pass = 0, fresh = 1; /* fresh: the first attempt (no restart, no fallback) */
+    int entropy_redo = 0;               /* the step is being redone with the iterate's switch */
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -396,6 +425,39 @@ retry:;
         if (st != AEROSERV_OK) goto restore;
         if (mg) aeroserv__flow_mg_geometry(f);
         goto retry;
+    }
+    if (r.converged && (f->nu_hold || entropy_redo)) {
+        /* A converged state whose least entropy fell far below the freestream's and the step
+         * start's is not a solution of the flow but an expansion shock (entropy cannot fall in
+         * inviscid flow from a uniform state), which the held switch, blind to the iterate,
+         * can let Newton-Krylov converge to at a strong expansion: the step is done again from
+         * w^n with the switch of the iterate; still so, it counts as not converged (the
+         * halving redoes it in smaller steps). docs/theory.md §7.3. */
+        const double smin = entropy_min(f, f->w, NULL);
+        int lost = smin < AEROSERV__ENTROPY_FLOOR && smin < AEROSERV__ENTROPY_DROP * entropy_min(f, f->w0, NULL);
+        if (!lost && f->entropy_fail_inject > 0) { /* fault injection of the tests */
+            f->entropy_fail_inject--;
+            lost = 1;
+        }
+        if (lost) {
+            long at = 0;
+            entropy_min(f, f->w, &at);
+            aeroserv__log(&f->err, AEROSERV_LOG_WARNING,
+                          "dual step to t = %.6g: the state's entropy fell to %.3g of the freestream's at node %ld "
+                          "(%.4f, %.4f), an expansion shock: %s",
+                          f->time + dt, smin, at, f->x[at], f->y[at],
+                          entropy_redo ? "not converged" : "redone with the switch of the iterate");
+            if (!entropy_redo) {
+                entropy_redo = 1;
+                f->entropy_redos++;
+                f->nu_hold = 0;
+                spent += r.inner;
+                r.converged = 0;
+                aeroserv__flow_copy_state(f->w, f->w0, nn);
+                goto retry;
+            }
+            r.converged = 0;
+        }
     }
     r.inner += spent;
     if (!r.converged && o.on_cap == AEROSERV_DUAL_CAP_UNDO) {

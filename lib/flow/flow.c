@@ -435,6 +435,7 @@ aeroserv_status aeroserv_flow_get_stable_dt(aeroserv_flow *f, double *dt)
 long aeroserv_flow_get_krylov_total(const aeroserv_flow *f) { return f ? f->krylov_total : 0; }
 
 long aeroserv_flow_get_fallback_total(const aeroserv_flow *f) { return f ? f->nk_fallbacks : 0; }
+long aeroserv_flow_get_entropy_redo_total(const aeroserv_flow *f) { return f ? f->entropy_redos : 0; }
 
 aeroserv_status aeroserv_flow_solve_steady(aeroserv_flow *f, const aeroserv_flow_steady_opts *opts,
                                            aeroserv_flow_steady_report *rep)

@@ -101,6 +101,10 @@ struct aeroserv_flow {
     struct aeroserv__nk *nk;
     long krylov_total;               /* GMRES iterations since create */
     long nk_fallbacks;               /* dual steps whose Newton-Krylov solve failed and LU-SGS redid */
+    long entropy_redos;              /* dual steps whose converged state lost entropy, redone with the
+                                        switch of the iterate (dual.c, docs/theory.md §7.3) */
+    int entropy_fail_inject;         /* test hook (tests/unit/test_newton.c): the next n checks of a
+                                        converged dual step's entropy find it lost */
     int nk_fail_inject;              /* test hook (tests/unit/test_newton.c): the next n Newton-Krylov
                                         iterations meet a singular ILU pivot */
     /* agglomeration multigrid of the LU-SGS iterations (multigrid.c), built on first use */

@@ -154,6 +154,21 @@ def _records(get, count, ctype):
     return {f: np.array(v) for f, v in cols.items()}
 
 
+def _convergence(get, first, count):
+    """Steps first..first+count-1 of a step-convergence getter (aeroserv_step_convergence) as a
+    dict of NumPy arrays: known, inner, orders, at_cap, halved, entropy_redone (docs/theory.md
+    §7.7)."""
+    rec = ffi.new("aeroserv_step_convergence *")
+    fields = [f for f, t in ffi.typeof(rec[0]).fields if f != "struct_size"]
+    cols = {f: [] for f in fields}
+    for i in range(first, first + count):
+        rec.struct_size = ffi.sizeof("aeroserv_step_convergence")
+        get(i, rec)
+        for f in fields:
+            cols[f].append(getattr(rec, f))
+    return {f: np.array(v) for f, v in cols.items()}
+
+
 class _Run(Handle):
     """Shared by the open-loop, closed-loop and forced runs: the library's run-to-the-end with
     a per-step Python callback ``fn(run, step)`` (True stops; an exception is re-raised after
@@ -307,6 +322,13 @@ class ClosedLoop(_Run):
         n = lib.aeroserv_adaptive_get_step_count(a)
         return _records(lambda i, rec: lib.aeroserv_adaptive_get_step_record(a, i, rec), n,
                         "aeroserv_adaptive_step_record")
+
+    def convergence(self):
+        """How each step's inner iterations went, in the order of steps(): known (0 for steps
+        restored from a checkpoint), inner, orders, at_cap, halved, entropy_redone."""
+        a = lib.aeroserv_closedloop_get_adaptive(self._p())
+        n = lib.aeroserv_adaptive_get_step_count(a)
+        return _convergence(lambda i, rec: self._check(lib.aeroserv_adaptive_get_step_convergence(a, i, rec)), 0, n)
 
     def period_envelope(self):
         """max |alpha| (rad) over each pitch period p (t in (pP, (p+1)P]) of the record so far."""
@@ -463,6 +485,14 @@ class OpenLoop(_Run):
         return _records(lambda i, rec: self._check(lib.aeroserv_openloop_get_row(self._p(), i, rec)), n,
                         "aeroserv_openloop_row")
 
+    def convergence(self):
+        """How each step's inner iterations went, rows 0..steps as history()'s (row 0 and the
+        steps before a restart have known 0): known, inner, orders, at_cap, halved,
+        entropy_redone."""
+        n = lib.aeroserv_openloop_get_step_count(self._p()) + 1
+        return _convergence(lambda i, rec: self._check(lib.aeroserv_openloop_get_step_convergence(self._p(), i, rec)),
+                            0, n)
+
     def result(self):
         """steps, inner_total, unconverged, halved; the pitch history's kind (a word), zeta, omega and
         lco_amplitude; the modal classification (every degree of freedom); and the verdict
@@ -557,6 +587,13 @@ class Forced(_Run):
         n = lib.aeroserv_forced_get_step_count(self._p())
         return _records(lambda i, rec: self._check(lib.aeroserv_forced_get_row(self._p(), i + 1, rec)), n,
                         "aeroserv_forced_row")
+
+    def convergence(self):
+        """How each step's inner iterations went, rows 1..steps as history()'s: known, inner,
+        orders, at_cap, halved, entropy_redone."""
+        n = lib.aeroserv_forced_get_step_count(self._p())
+        return _convergence(lambda i, rec: self._check(lib.aeroserv_forced_get_step_convergence(self._p(), i, rec)),
+                            1, n)
 
     def harmonics(self):
         """Per complete cycle: {"cycle", "reference", "cl", "cm", "ch"} with each load's first

@@ -7,6 +7,12 @@ set -eu
 exe=$1 work=$2 src=$3 shared=$4
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
+# a history CSV without its per-step convergence columns (inner..., at_cap..., halved..., entropy_redone...),
+# which a restart does not restore
+strip_conv() {
+  awk -F, 'NR==1 {for (i = 1; i <= NF; i++) keep[i] = ($i !~ /^(inner|inner_orders|at_cap|halved|entropy_redone)(_open)?$/)}
+           {o = ""; for (i = 1; i <= NF; i++) if (keep[i]) o = o (o == "" ? "" : ",") $i; print o}' "$1"
+}
 small="--set mesh.n_surface=48 --set mesh.n_layers=12 --set mesh.first_height=0.02 --set steady.orders=5"
 # 80 samples of 4 dual-time steps: 24 learning, engagement, disturbance at 72
 short="--set control.samples=80 --set control.steps_per_sample=4"
@@ -58,17 +64,26 @@ ls "$work/h" | grep -q tmp && fail "temporary checkpoint left"
   --output "$work/h2" > "$work/h2.txt"
 grep -q "closed loop restarted from .* at step 160; open loop from .*closedloop_open.checkpoint at step 160" "$work/h2.txt" \
   || { cat "$work/h2.txt"; fail "restart line"; }
-for f in closedloop_samples.csv closedloop_steps.csv; do
-  cmp "$work/a/$f" "$work/h2/$f" || fail "$f of the continued run differs from the uninterrupted one"
-done
+cmp "$work/a/closedloop_samples.csv" "$work/h2/closedloop_samples.csv" \
+  || fail "closedloop_samples.csv of the continued run differs from the uninterrupted one"
+strip_conv "$work/a/closedloop_steps.csv" > "$work/a_steps.csv"
+strip_conv "$work/h2/closedloop_steps.csv" > "$work/h2_steps.csv"
+cmp "$work/a_steps.csv" "$work/h2_steps.csv" || fail "closedloop_steps.csv of the continued run differs from the uninterrupted one"
+# the convergence columns: empty up to the restart's step 160, the same as the uninterrupted run's after it
+c=$(head -1 "$work/h2/closedloop_steps.csv" | tr , '\n' | grep -n '^inner$' | cut -d: -f1)
+[ -n "$c" ] || fail "no inner column in closedloop_steps.csv"
+awk -F, -v c="$c" 'NR>1 && NR<=162 && $c != "" {bad=1} NR>162 && $c == "" {bad=1} END {exit bad}' \
+  "$work/h2/closedloop_steps.csv" || fail "convergence columns of the continued run"
+paste -d, "$work/a/closedloop_steps.csv" "$work/h2/closedloop_steps.csv" | awk -F, -v c="$c" \
+  'NR==1 {n = NF / 2} NR>162 {for (i = c; i <= n; i++) if ($i != $(i + n)) bad=1} END {exit bad}' \
+  || fail "convergence columns after the restart differ from the uninterrupted run's"
 # the closed loop's checkpoint alone: the open loop runs from the start, same CSV
 mkdir -p "$work/h3"; cp "$work/h/closedloop.checkpoint" "$work/h3/"
 "$exe" closedloop "$case" $small $short --set control.restart="$work/h3/closedloop.checkpoint" --no-png \
   --output "$work/h4" > "$work/h4.txt"
 grep -q "closed loop restarted from .* at step 160; open loop from the start" "$work/h4.txt" || fail "restart line (open loop from the start)"
-for f in closedloop_samples.csv closedloop_steps.csv; do
-  cmp "$work/a/$f" "$work/h4/$f" || fail "$f after a closed-loop-only restart differs"
-done
+cmp "$work/a/closedloop_samples.csv" "$work/h4/closedloop_samples.csv" || fail "closedloop_samples.csv after a closed-loop-only restart differs"
+strip_conv "$work/h4/closedloop_steps.csv" | cmp - "$work/a_steps.csv" || fail "closedloop_steps.csv after a closed-loop-only restart differs"
 # killed with SIGKILL during the open loop and restarted: byte-identical CSV
 "$exe" closedloop "$case" $small $short --set control.checkpoint_every=4 --no-png --quiet --output "$work/k" &
 pid=$!
@@ -82,9 +97,8 @@ wait $pid 2>/dev/null || true
 step=$(sed -n 's/.*open loop from .* at step \([0-9]*\).*/\1/p' "$work/k2.txt")
 echo "killed, open loop restarted at step $step of 320"
 [ -n "$step" ] && [ "$step" -lt 320 ] || fail "the run was not killed mid-way (open loop restarted at step '$step')"
-for f in closedloop_samples.csv closedloop_steps.csv; do
-  cmp "$work/a/$f" "$work/k2/$f" || fail "$f after SIGKILL and restart differs"
-done
+cmp "$work/a/closedloop_samples.csv" "$work/k2/closedloop_samples.csv" || fail "closedloop_samples.csv after SIGKILL and restart differs"
+strip_conv "$work/k2/closedloop_steps.csv" | cmp - "$work/a_steps.csv" || fail "closedloop_steps.csv after SIGKILL and restart differs"
 # explicit steps far above the stability limit: refused before the run, naming the key
 rc=0; "$exe" closedloop "$case" $small $short --set control.scheme=explicit --no-png --output "$work/x" 2> "$work/x.err" || rc=$?
 [ $rc -eq 1 ] || fail "explicit T_e/4: exit status $rc"

@@ -50,8 +50,9 @@ b=$(awk -F, '$1==6 {printf "%.4f %.4f %.4f", $3, $4, $5}' "$runs")
 [ "$a" = "$b" ] || fail "seed 6: summary '$a', runs table '$b'"
 # the open loop is the single run's open loop (no seed in it: the flap is held)
 "$exe" closedloop "$case" $small $short --no-png --quiet --output "$work/cmp"
+n1=$(head -1 "$work/e/open_loop/closedloop_steps.csv" | awk -F, '{print NF}')
 paste -d, "$work/e/open_loop/closedloop_steps.csv" "$work/cmp/closedloop_steps.csv" \
-  | awk -F, 'NR>1 && $5 != $25 {bad=1} END {exit bad}' || fail "the ensemble's open loop differs from the single run's"
+  | awk -F, -v n1="$n1" 'NR>1 && $5 != $(n1 + 11) {bad=1} END {exit bad}' || fail "the ensemble's open loop differs from the single run's"
 # the summary: verdicts add up to 3, the mean of the last period is the runs table's,
 # the envelope's mean of a period is the mean of its seeds' columns
 grep -q "an ensemble of 3 seeds (5 to 7)" "$work/e/summary.txt" || fail "summary title"

@@ -28,7 +28,9 @@ if command -v gnuplot >/dev/null; then
 fi
 ls "$work/a" | grep -q tmp && fail "temporary file left"
 h="$work/a/forced_history.csv"
-[ "$(head -1 "$h")" = "t,omega_t_over_2pi,alpha_deg,h_over_b,beta_deg,cl,cd,cm,ch" ] || fail "history header"
+[ "$(head -1 "$h")" = "t,omega_t_over_2pi,alpha_deg,h_over_b,beta_deg,cl,cd,cm,ch,inner,inner_orders,at_cap,halved,entropy_redone" ] || fail "history header"
+# explicit: no inner iterations, none at the cap
+awk -F, 'NR>1 && ($10!=0 || $12!=0 || $13!=0 || $14!=0) {bad=1} END{exit bad}' "$h" || fail "convergence columns of an explicit run"
 [ "$(wc -l < "$h")" -eq 201 ] || fail "history rows: $(wc -l < "$h"), want 200 + header"
 # the motion: alpha = 5 sin(omega t), t = period * row / 100, period = 2 pi / (2 k M)
 awk -F, 'NR==26 {exit !($2>0.2499 && $2<0.2501 && $3>4.9999 && $3<5.0001)}' "$h" || fail "alpha at a quarter period"
@@ -76,6 +78,10 @@ n=$(sed -n 's/.*; \([0-9]*\) of [0-9]* steps stopped at the cap unconverged$/\1/
 if [ "$n" -gt 0 ]; then grep -q "$n of .* stopped at the inner-iteration cap" "$work/d.err" || fail "no warning of the $n unconverged steps"
 else grep -q "inner-iteration cap" "$work/d.err" && fail "a warning with no unconverged step"; fi
 awk -F, 'NR>1 && ($6>0.2 || $6<-0.2) {bad=1} END{exit bad}' "$work/d/forced_history.csv" || fail "dual Cl out of bounds"
+# each step's convergence: its inner iterations, and the steps at the cap are the summary's count
+awk -F, 'NR>1 && ($10<1 || ($12!=0 && $12!=1) || $13<0 || $14<0) {bad=1} END{exit bad}' "$work/d/forced_history.csv" \
+   || fail "dual convergence columns"
+[ "$(awk -F, 'NR>1 {s+=$12} END{print s+0}' "$work/d/forced_history.csv")" -eq "$n" ] || fail "at_cap column against the summary's $n"
 
 # explicit steps far above the stability limit: refused, naming the key
 rc=0; "$exe" forced "$src/cases/naca0012_pitch_fig5.ini" $small $expl --set motion.steps_per_cycle=16 --no-png \

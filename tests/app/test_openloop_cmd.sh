@@ -5,6 +5,12 @@ set -eu
 exe=$1 work=$2 src=$3 shared=$4
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
+# a history CSV without its per-step convergence columns (inner..., at_cap..., halved..., entropy_redone...),
+# which a restart does not restore
+strip_conv() {
+  awk -F, 'NR==1 {for (i = 1; i <= NF; i++) keep[i] = ($i !~ /^(inner|inner_orders|at_cap|halved|entropy_redone)(_open)?$/)}
+           {o = ""; for (i = 1; i <= NF; i++) if (keep[i]) o = o (o == "" ? "" : ",") $i; print o}' "$1"
+}
 small="--set mesh.n_surface=64 --set mesh.n_layers=16 --set mesh.first_height=0.05 --set steady.orders=5"
 fast="--set openloop.steps_per_period=32 --set openloop.dual_max_inner=20"
 
@@ -25,7 +31,11 @@ if command -v gnuplot >/dev/null; then
 fi
 ls "$work/a" | grep -q tmp && fail "temporary file left"
 h="$work/a/openloop_history.csv"
-[ "$(head -1 "$h")" = "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch" ] || fail "history header"
+[ "$(head -1 "$h")" = "t,omega_alpha_t_over_2pi,h_over_b,alpha_deg,beta_deg,cl,cm,ch,inner,inner_orders,at_cap,halved,entropy_redone" ] || fail "history header"
+# each step's convergence: none at step 0; the steps at the cap are the summary's count
+awk -F, 'NR==2 {exit !($9=="" && $11=="" && $13=="")}' "$h" || fail "convergence columns of step 0 not empty"
+awk -F, 'NR>2 && ($9<1 || ($11!=0 && $11!=1) || $12<0 || $13<0) {bad=1} END{exit bad}' "$h" || fail "convergence columns"
+[ "$(awk -F, 'NR>2 {s+=$11} END{print s+0}' "$h")" -eq "$n" ] || fail "at_cap column against the summary's $n"
 [ "$(wc -l < "$h")" -eq 66 ] || fail "history rows: $(wc -l < "$h"), want 65 (steps 0..64) + header"
 # omega_alpha = 2 M / U = 1.6/1.9: t at the end = 2 periods = 4 pi / omega_alpha = 14.92257
 awk -F, 'NR==66 {exit !($2>1.9999 && $2<2.0001 && $1>14.9225 && $1<14.9227)}' "$h" || fail "time at the end"
@@ -58,7 +68,12 @@ awk -F, 'NR>2 && ($5>0.001 || $5<-0.001) {moved=1} END{exit !moved}' "$work/b/op
    --set openloop.restart="$work/b/openloop.checkpoint" --no-png --output "$work/c" > "$work/c.txt"
 grep -q "restarted from .* at step 32" "$work/c.txt" || fail "restart line"
 [ "$(wc -l < "$work/c/openloop_history.csv")" -eq 50 ] || fail "restarted history rows"
-cmp -s "$work/e/openloop_history.csv" "$work/c/openloop_history.csv" || fail "restarted history differs"
+strip_conv "$work/e/openloop_history.csv" > "$work/e_hist.csv"
+strip_conv "$work/c/openloop_history.csv" | cmp -s - "$work/e_hist.csv" || fail "restarted history differs"
+# after the restart (step 32, row 34) each step's convergence as in the uninterrupted run; empty before
+paste -d, "$work/e/openloop_history.csv" "$work/c/openloop_history.csv" | awk -F, \
+  'NR>34 {for (i = 9; i <= 13; i++) if ($i != $(i + 13)) bad=1} NR>1 && NR<=34 && $22 != "" {bad=1} END {exit bad}' \
+  || fail "restarted run's convergence columns"
 # killed with SIGKILL mid-way and restarted from the last checkpoint: the final history is
 # byte-for-byte that of the uninterrupted run (the 1.5-period run e above)
 "$exe" openloop $small $fast --set openloop.periods=1.5 --set openloop.hdot0=0 --set openloop.alpha0=1 \
@@ -75,7 +90,7 @@ wait $pid 2>/dev/null || true
 step=$(sed -n 's/.*restarted from .* at step \([0-9]*\).*/\1/p' "$work/k2.txt")
 echo "killed, restarted at step $step of 48"
 [ -n "$step" ] && [ "$step" -lt 48 ] || fail "the run was not killed mid-way (restart at step '$step')"
-cmp -s "$work/e/openloop_history.csv" "$work/k2/openloop_history.csv" || fail "history after SIGKILL and restart differs"
+strip_conv "$work/k2/openloop_history.csv" | cmp -s - "$work/e_hist.csv" || fail "history after SIGKILL and restart differs"
 # a corrupted checkpoint is refused with a clear message
 cp "$work/k/openloop.checkpoint" "$work/bad.checkpoint"
 printf 'X' | dd of="$work/bad.checkpoint" bs=1 seek=300 conv=notrunc 2>/dev/null

@@ -152,6 +152,9 @@ def test_closed_loop_with_a_python_law_is_the_c_program():
         assert bmax == pytest.approx(2 * DEG)
         assert s["command"][k] == pytest.approx(max(-bmax, min(bmax, -gain * yf)), abs=1e-15)
     assert res["verdict"] in aeroserv.VERDICT.values()
+    c = run.convergence()
+    assert len(c["inner"]) == samples * sps and np.all(c["known"] == 1)
+    assert int(np.sum(c["inner"])) == res["inner_total"] and int(np.sum(c["at_cap"])) == res["unconverged"]
 
 
 def test_a_failing_law_raises_its_exception(coarse):
@@ -217,6 +220,11 @@ def test_open_loop_from_a_case():
     assert q[1] == pytest.approx(h["alpha"][-1], abs=0)
     # the initial plunge velocity of [openloop] hdot0 (c ω_α) in flow time: d(h/b)/dt = 2 hdot0 ω_α
     assert case.openloop_params().qdot0[0] == pytest.approx(2 * case["openloop.hdot0"] * run.omega_alpha)
+    # each step's convergence: the records add up to the run's counts
+    c = run.convergence()
+    assert len(c["inner"]) == 33 and c["known"][0] == 0 and np.all(c["known"][1:] == 1)
+    assert int(np.sum(c["inner"])) == res["inner_total"] and int(np.sum(c["at_cap"])) == res["unconverged"]
+    assert int(np.sum(c["halved"])) == res["halved"] and np.all(c["entropy_redone"] >= 0)
 
 
 def test_open_loop_breakdown_counts_unstable_when_it_grew():
@@ -252,6 +260,9 @@ def test_forced_pitch_oscillation():
     cl = cyc[0]["cl"]
     assert 0.1 < cl["amplitude"] < 0.6 and abs(cl["mean"]) < 0.05  # lift slope about 2 pi / beta per rad
     assert run.unconverged >= 0 and run.halved >= 0
+    c = run.convergence()
+    assert len(c["inner"]) == 24 and np.all(c["known"] == 1) and np.all(c["inner"] >= 1)
+    assert int(np.sum(c["at_cap"])) == run.unconverged and int(np.sum(c["halved"])) == run.halved
 
 
 def test_flutter_search_brackets_a_boundary():

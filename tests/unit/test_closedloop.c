@@ -145,6 +145,19 @@ static void test_restart(void **state)
     assert_true(ra_res.unconverged >= 0 && ra_res.unconverged <= 64);
     const aeroserv_adaptive *ada = aeroserv_closedloop_get_adaptive(a);
     for (long i = 0; i < 64; i++) assert_int_equal(aeroserv_adaptive_get_step_record(ada, i, &wa_[i]), AEROSERV_OK);
+    /* the per-step convergence records add up to the run's counts */
+    long inner_sum = 0, capped = 0, halved = 0;
+    for (long i = 0; i < 64; i++) {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_adaptive_get_step_convergence(ada, i, &c), AEROSERV_OK);
+        assert_int_equal(c.known, 1);
+        inner_sum += c.inner;
+        capped += c.at_cap;
+        halved += c.halved;
+    }
+    assert_int_equal(inner_sum, ra_res.inner_total);
+    assert_int_equal(capped, ra_res.unconverged);
+    assert_int_equal(halved, ra_res.halved);
 
     rig rb;
     rig_of(&rb);
@@ -160,6 +173,15 @@ static void test_restart(void **state)
     assert_int_equal(aeroserv_closedloop_get_result(b, &rb_res), AEROSERV_OK);
     const aeroserv_adaptive *adb = aeroserv_closedloop_get_adaptive(b);
     for (long i = 0; i < 64; i++) assert_int_equal(aeroserv_adaptive_get_step_record(adb, i, &wb_[i]), AEROSERV_OK);
+    for (long i = 0; i < 64; i++) {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_adaptive_get_step_convergence(adb, i, &c), AEROSERV_OK);
+        assert_int_equal(c.known, i >= 30); /* the restored steps' records are not in the checkpoint */
+    }
+    {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_adaptive_get_step_convergence(adb, 64, &c), AEROSERV_ERR_OUT_OF_RANGE);
+    }
     assert_memory_equal(wa_, wb_, sizeof wa_);
     assert_int_equal(rb_res.inner_total, ra_res.inner_total);
     assert_int_equal(rb_res.unconverged, ra_res.unconverged);

@@ -207,6 +207,14 @@ static void halved_run(int flap)
         assert_int_equal(aeroserv_coupled_set_flap(b.c, b1), AEROSERV_OK);
         assert_int_equal(aeroserv_coupled_step(b.c), AEROSERV_OK);
         assert_int_equal(aeroserv_coupled_last_step_converged(a.c), 0);
+        /* the step's record: refused (1 iteration), then two halves kept at the cap (1 each);
+         * with two halvings: refused, each half refused, four quarters kept (at least those
+         * iterations: an attempt restarted at a smaller pseudo-time step adds its own) */
+        aeroserv_step_convergence ca = {.struct_size = sizeof ca}, cc = {.struct_size = sizeof cc};
+        assert_int_equal(aeroserv_coupled_get_step_convergence(a.c, &ca), AEROSERV_OK);
+        assert_int_equal(aeroserv_coupled_get_step_convergence(c.c, &cc), AEROSERV_OK);
+        assert_true(ca.known == 1 && ca.at_cap == 1 && ca.halved == 1 && ca.inner >= 3);
+        assert_true(cc.known == 1 && cc.at_cap == 1 && cc.halved == 3 && cc.inner >= 7);
     }
     double qa[2], qda[2], qb[2], qdb[2], qc[2];
     aeroserv_coupled_get_state(a.c, qa, qda);

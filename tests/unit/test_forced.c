@@ -189,6 +189,39 @@ static void test_capped_step_halved(void **state)
                           aeroserv_forced_get_unconverged(b));
         assert_true(ra.t == rb.t && ra.alpha == rb.alpha);
         assert_true(ra.cl == rb.cl && ra.cm == rb.cm && ra.cd == rb.cd);
+        /* each step's record: the refused attempt (1 iteration) and its two halves (1 each),
+         * each half kept at the cap; the half steps of b each kept at the cap (1 iteration) */
+        aeroserv_step_convergence ca = {.struct_size = sizeof ca}, cb = {.struct_size = sizeof cb};
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, k, &ca), AEROSERV_OK);
+        assert_int_equal(aeroserv_forced_get_step_convergence(b, 2 * k, &cb), AEROSERV_OK);
+        assert_true(ca.known == 1 && ca.at_cap == 1 && ca.halved == 1);
+        assert_true(cb.known == 1 && cb.at_cap == 1 && cb.halved == 0);
+        /* at least those; an attempt restarted at a smaller pseudo-time step adds its own */
+        assert_true(ca.inner >= 3 && cb.inner >= 1);
+        assert_true(isfinite(ca.orders) && ca.orders < 12 && isfinite(cb.orders) && cb.orders < 12);
+    }
+    long inner_sum = 0;
+    for (long k = 1; k <= 16; k++) {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        aeroserv_forced_get_step_convergence(a, k, &c);
+        inner_sum += c.inner;
+    }
+    assert_int_equal(inner_sum, aeroserv_forced_get_inner_total(a));
+    {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, 0, &c), AEROSERV_ERR_OUT_OF_RANGE);
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, 17, &c), AEROSERV_ERR_OUT_OF_RANGE);
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, 1, NULL), AEROSERV_ERR_INVALID_ARG);
+        /* a caller's older, shorter struct: only the fields inside it are written */
+        struct {
+            aeroserv_step_convergence c;
+            int guard;
+        } shorter = {{.struct_size = offsetof(aeroserv_step_convergence, inner) + sizeof(int)}, 7};
+        shorter.c.orders = -1;
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, 1, &shorter.c), AEROSERV_OK);
+        assert_true(shorter.c.known == 1 && shorter.c.inner >= 3 && shorter.c.orders == -1 && shorter.guard == 7);
+        c.struct_size = sizeof(size_t);
+        assert_int_equal(aeroserv_forced_get_step_convergence(a, 1, &c), AEROSERV_ERR_INVALID_ARG);
     }
     assert_int_equal(aeroserv_forced_get_halved(a), 16);
     assert_int_equal(aeroserv_forced_get_halved(b), 0);

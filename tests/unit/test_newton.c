@@ -526,7 +526,67 @@ static void transonic_held_switch(void **state)
     /* and it is a small change of the scheme: within 1 % of the exact scheme's Cl */
     assert_true(fabs(cl[1] - cl[4]) < 0.01 * fabs(cl[4]));
     assert_true(fabs(cl[3] - cl[4]) < 0.01 * fabs(cl[4]));
+    /* a physical flow: no step lost entropy, none redone for it */
+    for (int s = 0; s < NF; s++) assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[s]), 0);
     for (int s = 0; s < NF; s++) aeroserv_flow_destroy(f[s]);
+    aeroserv_mesh_destroy(m);
+}
+
+/* ---- a converged step that lost entropy is redone with the switch of the iterate ---- */
+static void entropy_redo(void **state)
+{
+    (void)state;
+    aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
+    /* 0: held switch, its step's entropy check made to fail (the test hook); 1: held, unhindered;
+     * 2: the switch of the iterate from the start */
+    const int sw[3] = {AEROSERV_JST_SWITCH_HELD, AEROSERV_JST_SWITCH_HELD, AEROSERV_JST_SWITCH_CURRENT};
+    aeroserv_flow *f[3];
+    aeroserv_flow_steady_opts so;
+    aeroserv_flow_steady_opts_init(&so);
+    so.orders = 8;
+    for (int s = 0; s < 3; s++) {
+        f[s] = make_flow_switch(m, sw[s]);
+        assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
+    }
+    pitch p = {3.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
+    const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
+    aeroserv_flow_dual_report r[3];
+    f[0]->entropy_fail_inject = 1;
+    for (int s = 0; s < 3; s++) {
+        aeroserv_flow_dual_opts o;
+        aeroserv_flow_dual_opts_init(&o);
+        o.orders = 4;
+        o.max_inner = 200;
+        o.scheme = AEROSERV_STEADY_NEWTON;
+        o.start = AEROSERV_DUAL_START_PREVIOUS; /* the redone step starts from w^n: so do all three */
+        assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r[s]), AEROSERV_OK);
+        assert_true(r[s].converged);
+    }
+    print_message("entropy redo: held %d iterations, redone with the iterate's switch %d in all (that switch "
+                  "alone: %d)\n",
+                  r[1].inner, r[0].inner, r[2].inner);
+    assert_int_equal(f[0]->entropy_fail_inject, 0);
+    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[0]), 1);
+    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[1]), 0);
+    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[2]), 0);
+    /* the held attempt's iterations, then the step again from w^n with the iterate's switch:
+     * bit for bit the step of the flow that had that switch from the start */
+    assert_int_equal(r[0].inner, r[1].inner + r[2].inner);
+    const size_t nn = f[0]->nn;
+    for (int c = 0; c < AEROSERV__NV; c++) {
+        assert_memory_equal(f[0]->w[c], f[2]->w[c], nn * sizeof(double));
+        assert_memory_not_equal(f[0]->w[c], f[1]->w[c], nn * sizeof(double));
+    }
+    /* and the next step is held again: as the unhindered flow's from its state (not compared),
+     * converged, no redo */
+    aeroserv_flow_dual_opts o;
+    aeroserv_flow_dual_opts_init(&o);
+    o.scheme = AEROSERV_STEADY_NEWTON;
+    o.orders = 4;
+    assert_int_equal(aeroserv_flow_step_dual(f[0], dt, pitch_motion, &p, &o, &r[0]), AEROSERV_OK);
+    assert_true(r[0].converged);
+    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[0]), 1);
+    for (int s = 0; s < 3; s++) aeroserv_flow_destroy(f[s]);
     aeroserv_mesh_destroy(m);
 }
 
@@ -583,7 +643,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_fixed), cmocka_unit_test(jacobian_moving), cmocka_unit_test(steady_newton),
         cmocka_unit_test(dual_newton),    cmocka_unit_test(transonic_smoothed), cmocka_unit_test(transonic_held_switch),
-        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(extrapolated_start), cmocka_unit_test(capped_keeps_best),
+        cmocka_unit_test(fallback_lusgs), cmocka_unit_test(entropy_redo), cmocka_unit_test(extrapolated_start), cmocka_unit_test(capped_keeps_best),
         cmocka_unit_test(bad_options),    cmocka_unit_test(steady_newton_finish),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

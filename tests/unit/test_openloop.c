@@ -82,6 +82,22 @@ static void test_run(void **state)
     assert_int_equal(res.steps, 32);
     assert_true(res.inner_total >= 32 && res.unconverged <= 32);
     assert_int_equal(res.unconverged, aeroserv_coupled_get_unconverged(aeroserv_openloop_get_coupled(ol)));
+    /* the per-step records add up to the run's counts; step 0 has none */
+    long inner_sum = 0, capped = 0;
+    for (long k = 0; k <= 32; k++) {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_openloop_get_step_convergence(ol, k, &c), AEROSERV_OK);
+        assert_int_equal(c.known, k > 0);
+        inner_sum += c.inner;
+        capped += c.at_cap;
+        if (k > 0) assert_true(isfinite(c.orders) && c.halved >= 0);
+    }
+    assert_int_equal(inner_sum, res.inner_total);
+    assert_int_equal(capped, res.unconverged);
+    {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_openloop_get_step_convergence(ol, 33, &c), AEROSERV_ERR_OUT_OF_RANGE);
+    }
     print_message("open loop, 2 periods of 16 steps: %s, zeta %.4f, omega/omega_alpha %.4f, %ld inner iterations, "
                   "%ld of 32 steps unconverged\n",
                   res.classified ? "classified" : "not classified", res.dominant.zeta, res.dominant.omega,
@@ -146,6 +162,11 @@ static void test_checkpoint(void **state)
     aeroserv_openloop_result rb;
     rb.struct_size = sizeof rb;
     aeroserv_openloop_get_result(ol, &rb);
+    for (int s = 1; s <= 32; s++) {
+        aeroserv_step_convergence c = {.struct_size = sizeof c};
+        assert_int_equal(aeroserv_openloop_get_step_convergence(ol, s, &c), AEROSERV_OK);
+        assert_int_equal(c.known, s > 12); /* a checkpoint does not keep them */
+    }
     assert_int_equal(ra.inner_total, rb.inner_total);
     assert_int_equal(ra.unconverged, rb.unconverged);
     print_message("open loop restarted at step 12 of 32: every history row identical bit for bit\n");
