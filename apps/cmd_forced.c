@@ -305,8 +305,8 @@ int cmd_forced(const app_options *o)
             if (aeroserv_forced_get_step_convergence(run, s, &sc) == AEROSERV_OK) ent += sc.entropy_redone;
         }
         if (ent > 0)
-            ADD("  entropy        %ld steps (or halves) redone with the JST switch of the iterate: their converged "
-                "state had lost entropy (an expansion shock; docs/theory.md 7.3)\n",
+            ADD("  entropy        %ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
+                "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
                 ent);
     }
     else

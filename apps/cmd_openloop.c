@@ -476,8 +476,8 @@ int cmd_openloop(const app_options *o)
                 ent += sc.entropy_redone;
         }
         if (ent > 0)
-            ADD("  entropy        %ld steps (or halves) redone with the JST switch of the iterate: their converged "
-                "state had lost entropy (an expansion shock; docs/theory.md 7.3)\n",
+            ADD("  entropy        %ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
+                "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
                 ent);
     }
     else

@@ -101,12 +101,12 @@ if(NOT AEROSERV_SANITIZE AND NOT AEROSERV_FUZZ)
   # preconditioner's dissipation was scaled by 1.5; 1.7505, bracket 1.7304 to 1.7706, before
   # a step at the cap was redone as two halves, docs/theory.md 7.7: the U 3 run's damping
   # moved from its capped steps, and the search's path with it; 1.7515, bracket 1.7305 to
-  # 1.7726, before a converged step that lost entropy was redone with the iterate's switch,
-  # docs/theory.md 7.3: the violent U 3 run's zeta -0.69618 became -0.69400, the next speed
-  # 1.77256 became 1.77284, the other runs are the same to the printed digits)
+  # 1.7726, before a converged step that lost entropy was redone with the held switch raised,
+  # docs/theory.md 7.3: the violent U 3 run's zeta -0.69618 became -0.69327, the next speed
+  # 1.77256 became 1.77293, the other runs are the same to the printed digits)
   add_test(NAME example.flutter_boundary COMMAND example_flutter_boundary 0.8 0.05 3)
   set_tests_properties(example.flutter_boundary PROPERTIES LABELS example
-    PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7517 \\(bracket 1.7305 to 1.7728, 6 runs\\)")
+    PASS_REGULAR_EXPRESSION "M 0.8: flutter at U = 1.7517 \\(bracket 1.7305 to 1.7729, 6 runs\\)")
   # the closed-loop run of the library from a C program: 90 samples of 4 steps reach a
   # verdict 18 samples after the disturbance, every step counted
   add_test(NAME example.closed_loop COMMAND example_closed_loop 90 4)

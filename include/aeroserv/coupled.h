@@ -127,7 +127,7 @@ typedef struct aeroserv_step_convergence {
     int at_cap;         /**< 1 when a (sub)step of it was kept at dual_max_inner short of dual_orders */
     int halved;         /**< (sub)steps of it that stopped at the cap and were redone as two halves */
     int entropy_redone; /**< (sub)steps of it whose converged state lost entropy (an expansion shock)
-                             and were done again with the JST switch of the iterate
+                             and were done again with the held JST switch raised to that state's
                              (aeroserv_flow_get_entropy_redo_total(), docs/theory.md §7.3) */
 } aeroserv_step_convergence;
 

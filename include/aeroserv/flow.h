@@ -336,8 +336,9 @@ AEROSERV_API long aeroserv_flow_get_fallback_total(const aeroserv_flow *flow);
  *         p/rho^gamma fell below 0.8 of the freestream's and 0.9 of the least at the step's
  *         start (an expansion shock, which the held or extrapolated JST switch can let the
  *         inner iterations converge to) and that were done again from the step's start with
- *         the switch of the iterate; a step still so is reported not converged
- *         (docs/theory.md §7.3). 0 with jst_switch = current. @since 0.3 */
+ *         the held switch raised to that state's own where larger; the redo is kept if it
+ *         converges, the first state if not (docs/theory.md §7.3). 0 with jst_switch =
+ *         current. @since 0.3 */
 AEROSERV_API long aeroserv_flow_get_entropy_redo_total(const aeroserv_flow *flow);
 
 /** @brief Defaults. @since 0.1 */

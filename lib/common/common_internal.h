@@ -36,7 +36,7 @@
 /* A dual-time step whose converged state's least entropy p/rho^gamma fell below this
  * fraction of the freestream's, and below AEROSERV__ENTROPY_DROP times the least of the
  * step's start, is not physical (an expansion shock that a held JST switch let through) and
- * is redone with the switch of the iterate (docs/theory.md §7.3) */
+ * is redone with the held switch raised to that state's (docs/theory.md §7.3) */
 #define AEROSERV__ENTROPY_FLOOR 0.8
 #define AEROSERV__ENTROPY_DROP 0.9
 

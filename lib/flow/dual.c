@@ -272,7 +272,8 @@ aeroserv_status aeroserv_flow_step_dual(aeroserv_flow *f, double dt, aeroserv_fl
      * LU-SGS, and only then the step fails, the state of its start kept. */
     double cfl_scale = 1.0;
     int spent = 0, pass = 0, fresh = 1; /* fresh: the first attempt (no restart, no fallback) */
-    int entropy_redo = 0;               /* the step is being redone with the iterate's switch */
+    int entropy_redo = 0;               /* the step is being redone with the switch raised */
+    double entropy_orders = 0;          /* the orders of its first, converged state */
     if (0) {
     by_lusgs: /* Newton-Krylov failed: the step again from w^n by LU-SGS */
         o.scheme = AEROSERV_STEADY_LUSGS;
@@ -426,13 +427,23 @@ retry:;
         if (mg) aeroserv__flow_mg_geometry(f);
         goto retry;
     }
-    if (r.converged && (f->nu_hold || entropy_redo)) {
+    if (entropy_redo == 1 && !r.converged) {
+        /* the redo did not converge: the step keeps its first state, converged */
+        aeroserv__flow_copy_state(f->w, f->w_lost, nn);
+        aeroserv__flow_eval(f, f->w, &sys);
+        r.converged = 1;
+        r.orders = entropy_orders;
+        spent += r.inner; /* the redo's iterations count */
+        r.inner = 0;
+    } else if (r.converged && f->nu_hold && !entropy_redo) {
         /* A converged state whose least entropy fell far below the freestream's and the step
          * start's is not a solution of the flow but an expansion shock (entropy cannot fall in
          * inviscid flow from a uniform state), which the held switch, blind to the iterate,
-         * can let Newton-Krylov converge to at a strong expansion: the step is done again from
-         * w^n with the switch of the iterate; still so, it counts as not converged (the
-         * halving redoes it in smaller steps). docs/theory.md §7.3. */
+         * can let the inner iterations converge to at a strong expansion: the step is done
+         * again from w^n with the held switch raised to that state's own switch where larger
+         * (dissipation where its pressure jumps; the switch still held, so Newton-Krylov's
+         * residual stays smooth). The redo is kept if it converges, the first state if it
+         * does not. docs/theory.md §7.3. */
         const double smin = entropy_min(f, f->w, NULL);
         int lost = smin < AEROSERV__ENTROPY_FLOOR && smin < AEROSERV__ENTROPY_DROP * entropy_min(f, f->w0, NULL);
         if (!lost && f->entropy_fail_inject > 0) { /* fault injection of the tests */
@@ -442,21 +453,29 @@ retry:;
         if (lost) {
             long at = 0;
             entropy_min(f, f->w, &at);
-            aeroserv__log(&f->err, AEROSERV_LOG_WARNING,
+            aeroserv__log(&f->err, AEROSERV_LOG_DEBUG,
                           "dual step to t = %.6g: the state's entropy fell to %.3g of the freestream's at node %ld "
-                          "(%.4f, %.4f), an expansion shock: %s",
-                          f->time + dt, smin, at, f->x[at], f->y[at],
-                          entropy_redo ? "not converged" : "redone with the switch of the iterate");
-            if (!entropy_redo) {
-                entropy_redo = 1;
-                f->entropy_redos++;
-                f->nu_hold = 0;
-                spent += r.inner;
-                r.converged = 0;
-                aeroserv__flow_copy_state(f->w, f->w0, nn);
-                goto retry;
+                          "(%.4f, %.4f), an expansion shock: redone with the switch raised to that state's",
+                          f->time + dt, smin, at, f->x[at], f->y[at]);
+            if (!f->w_lost[0])
+                for (int c = 0; c < AEROSERV__NV; c++)
+                    if (!(f->w_lost[c] = aeroserv__malloc_array(nn, sizeof(double)))) {
+                        st = aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "dual step: out of memory");
+                        goto restore;
+                    }
+            aeroserv__flow_copy_state(f->w_lost, f->w, nn);
+            entropy_orders = r.orders;
+            entropy_redo = 1;
+            f->entropy_redos++;
+            aeroserv__flow_switch_raise(f, f->w);
+            if (f->entropy_redo_fail_inject > 0) { /* fault injection of the tests */
+                f->entropy_redo_fail_inject--;
+                o.max_inner = 1;
             }
+            spent += r.inner;
             r.converged = 0;
+            aeroserv__flow_copy_state(f->w, f->w0, nn);
+            goto retry;
         }
     }
     r.inner += spent;

@@ -74,6 +74,7 @@ void aeroserv_flow_destroy(aeroserv_flow *f)
     for (int c = 0; c < AEROSERV__NV; c++) {
         free(f->w[c]);
         free(f->w0[c]);
+        free(f->w_lost[c]);
         free(f->res[c]);
         free(f->dis[c]);
         free(f->lap[c]);

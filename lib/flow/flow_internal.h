@@ -102,9 +102,11 @@ struct aeroserv_flow {
     long krylov_total;               /* GMRES iterations since create */
     long nk_fallbacks;               /* dual steps whose Newton-Krylov solve failed and LU-SGS redid */
     long entropy_redos;              /* dual steps whose converged state lost entropy, redone with the
-                                        switch of the iterate (dual.c, docs/theory.md §7.3) */
-    int entropy_fail_inject;         /* test hook (tests/unit/test_newton.c): the next n checks of a
-                                        converged dual step's entropy find it lost */
+                                        switch raised (dual.c, docs/theory.md §7.3) */
+    double *w_lost[AEROSERV__NV];    /* that state, kept while its step is redone (allocated on first use) */
+    int entropy_fail_inject;         /* test hooks (tests/unit/test_newton.c): the next n checks of a
+                                        converged dual step's entropy find it lost; */
+    int entropy_redo_fail_inject;    /* the next n redos are allowed one iteration */
     int nk_fail_inject;              /* test hook (tests/unit/test_newton.c): the next n Newton-Krylov
                                         iterations meet a singular ILU pivot */
     /* agglomeration multigrid of the LU-SGS iterations (multigrid.c), built on first use */
@@ -159,6 +161,9 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
  * larger of that and the switch of w. */
 void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
                                 double r, int with_wn);
+/* f->nu_held raised at each node to the pressure switch of w where that is larger (a step
+ * redone after its converged state lost entropy, dual.c). */
+void aeroserv__flow_switch_raise(aeroserv_flow *f, double *const w[AEROSERV__NV]);
 /* Convective residual minus dissipation into f->res (rate form); grid terms (area form)
  * into f->tmp when inv_tau > 0 (moving grid). */
 void aeroserv__flow_residual(aeroserv_flow *f, double *const w[AEROSERV__NV], double inv_tau);

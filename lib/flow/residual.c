@@ -196,6 +196,35 @@ void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV],
     }
 }
 
+void aeroserv__flow_switch_raise(aeroserv_flow *f, double *const w[AEROSERV__NV])
+{
+    const size_t nn = f->nn;
+    const int *ed = f->edge;
+    const double g1 = f->gamma - 1.0;
+    double *pw = f->tmp[0], *num = f->tmp[1], *den = f->tmp[2], *nu = f->nu_held;
+    const aeroserv__sched *es = &f->esched;
+    const int nt = aeroserv__flow_threads(f);
+    (void)nt;
+    AEROSERV__OMP(omp parallel num_threads(nt))
+    {
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) {
+            pw[i] = g1 * (w[3][i] - 0.5 * (w[1][i] * w[1][i] + w[2][i] * w[2][i]) / w[0][i]);
+            num[i] = den[i] = 0;
+        }
+        for (int ph = 0; ph < es->nphase; ph++) {
+            AEROSERV__PHASE_FOR(es, ph, rr, k) {
+                switch_edge(pw, ed[2 * k], ed[2 * k + 1], num, den);
+            }
+        }
+        AEROSERV__OMP(omp for schedule(static))
+        for (size_t i = 0; i < nn; i++) {
+            const double b = fabs(num[i]) / den[i];
+            if (b > nu[i]) nu[i] = b;
+        }
+    }
+}
+
 /* Far-field state from Riemann invariants normal to the boundary (unit normal nxu, nyu,
  * grid normal velocity vg); entropy and tangential velocity from the upwind side. The
  * density and pressure follow isentropically from the upwind state, so that uniform flow

@@ -532,26 +532,29 @@ static void transonic_held_switch(void **state)
     aeroserv_mesh_destroy(m);
 }
 
-/* ---- a converged step that lost entropy is redone with the switch of the iterate ---- */
+/* ---- a converged step that lost entropy is redone with the held switch raised ---- */
 static void entropy_redo(void **state)
 {
     (void)state;
     aeroserv_mesh *m = gen_mesh("NACA0012", 64, 16);
-    /* 0: held switch, its step's entropy check made to fail (the test hook); 1: held, unhindered;
-     * 2: the switch of the iterate from the start */
-    const int sw[3] = {AEROSERV_JST_SWITCH_HELD, AEROSERV_JST_SWITCH_HELD, AEROSERV_JST_SWITCH_CURRENT};
+    /* 0: its step's entropy check made to fail (a test hook): the step redone; 1: unhindered;
+     * 2: the check made to fail and the redo allowed one iteration (a second hook): it does
+     * not converge, and the step keeps its first state. All three the held switch. */
     aeroserv_flow *f[3];
     aeroserv_flow_steady_opts so;
     aeroserv_flow_steady_opts_init(&so);
     so.orders = 8;
     for (int s = 0; s < 3; s++) {
-        f[s] = make_flow_switch(m, sw[s]);
+        f[s] = make_flow_switch(m, AEROSERV_JST_SWITCH_HELD);
         assert_int_equal(aeroserv_flow_solve_steady(f[s], &so, NULL), AEROSERV_OK);
     }
     pitch p = {3.0 * 3.14159265358979323846 / 180.0, 0.2, f[0]->xi, f[0]->yi};
     const double dt = 2.0 * 3.14159265358979323846 / p.omega / 32.0;
     aeroserv_flow_dual_report r[3];
     f[0]->entropy_fail_inject = 1;
+    f[2]->entropy_fail_inject = 1;
+    f[2]->entropy_redo_fail_inject = 1;
+    aeroserv_flow_loads L[3];
     for (int s = 0; s < 3; s++) {
         aeroserv_flow_dual_opts o;
         aeroserv_flow_dual_opts_init(&o);
@@ -561,24 +564,30 @@ static void entropy_redo(void **state)
         o.start = AEROSERV_DUAL_START_PREVIOUS; /* the redone step starts from w^n: so do all three */
         assert_int_equal(aeroserv_flow_step_dual(f[s], dt, pitch_motion, &p, &o, &r[s]), AEROSERV_OK);
         assert_true(r[s].converged);
+        aeroserv_flow_get_loads(f[s], &L[s]);
     }
-    print_message("entropy redo: held %d iterations, redone with the iterate's switch %d in all (that switch "
-                  "alone: %d)\n",
-                  r[1].inner, r[0].inner, r[2].inner);
+    print_message("entropy redo: held %d iterations (C_l %.8f); redone with the switch raised %d in all (C_l %.8f); "
+                  "redo cut to 1 iteration, first state kept: %d (C_l %.8f)\n",
+                  r[1].inner, L[1].cl, r[0].inner, L[0].cl, r[2].inner, L[2].cl);
     assert_int_equal(f[0]->entropy_fail_inject, 0);
+    assert_int_equal(f[2]->entropy_redo_fail_inject, 0);
     assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[0]), 1);
     assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[1]), 0);
-    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[2]), 0);
-    /* the held attempt's iterations, then the step again from w^n with the iterate's switch:
-     * bit for bit the step of the flow that had that switch from the start */
-    assert_int_equal(r[0].inner, r[1].inner + r[2].inner);
+    assert_int_equal(aeroserv_flow_get_entropy_redo_total(f[2]), 1);
+    /* the redo: the first attempt's iterations and its own; the raised switch changes the scheme a
+     * little where the pressure varies */
+    assert_true(r[0].inner > r[1].inner);
     const size_t nn = f[0]->nn;
-    for (int c = 0; c < AEROSERV__NV; c++) {
-        assert_memory_equal(f[0]->w[c], f[2]->w[c], nn * sizeof(double));
-        assert_memory_not_equal(f[0]->w[c], f[1]->w[c], nn * sizeof(double));
-    }
-    /* and the next step is held again: as the unhindered flow's from its state (not compared),
-     * converged, no redo */
+    int same0 = 1;
+    for (int c = 0; c < AEROSERV__NV; c++) same0 &= memcmp(f[0]->w[c], f[1]->w[c], nn * sizeof(double)) == 0;
+    assert_false(same0);
+    assert_true(fabs(L[0].cl - L[1].cl) < 0.01 * fabs(L[1].cl));
+    /* the redo that did not converge: the first state, bit for bit the unhindered step's, and the
+     * redo's one iteration counted */
+    assert_int_equal(r[2].inner, r[1].inner + 1);
+    assert_true(fabs(r[2].orders - r[1].orders) == 0);
+    for (int c = 0; c < AEROSERV__NV; c++) assert_memory_equal(f[2]->w[c], f[1]->w[c], nn * sizeof(double));
+    /* the next step is held as before, converged, no redo */
     aeroserv_flow_dual_opts o;
     aeroserv_flow_dual_opts_init(&o);
     o.scheme = AEROSERV_STEADY_NEWTON;
