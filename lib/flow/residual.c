@@ -158,14 +158,17 @@ void aeroserv__flow_dissipation(aeroserv_flow *f, double *const w[AEROSERV__NV],
     boundary_lambda(f, inv_tau);
 }
 
-void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
-                                double r, int with_wn)
+/* The held switch into f->nu_held (aeroserv__flow_switch_held), or with raise, f->nu_held
+ * raised to it where it is larger. */
+static void switch_of(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV], double r,
+                      int with_wn, int raise)
 {
     const size_t nn = f->nn;
     const int *ed = f->edge;
     const double g1 = f->gamma - 1.0;
     /* scratch: the pressures of the extrapolated state and of w, their sums and differences */
-    double *pe = f->tmp[0], *pn = f->tmp[1], *ne = f->nu_held, *de = f->tmp[2], *nw = f->sden, *dn = f->tmp[3];
+    double *pe = f->tmp[0], *pn = f->tmp[1], *ne = f->snum, *de = f->tmp[2], *nw = f->sden, *dn = f->tmp[3];
+    double *nu = f->nu_held;
     const aeroserv__sched *es = &f->esched;
     const int nt = aeroserv__flow_threads(f);
     (void)nt;
@@ -191,38 +194,21 @@ void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV],
         AEROSERV__OMP(omp for schedule(static))
         for (size_t i = 0; i < nn; i++) {
             double a = fabs(ne[i]) / de[i], b = fabs(nw[i]) / dn[i];
-            ne[i] = with_wn && b > a ? b : a;
+            const double v = with_wn && b > a ? b : a;
+            nu[i] = raise && nu[i] > v ? nu[i] : v;
         }
     }
 }
 
+void aeroserv__flow_switch_held(aeroserv_flow *f, double *const w[AEROSERV__NV], double *const wm[AEROSERV__NV],
+                                double r, int with_wn)
+{
+    switch_of(f, w, wm, r, with_wn, 0);
+}
+
 void aeroserv__flow_switch_raise(aeroserv_flow *f, double *const w[AEROSERV__NV])
 {
-    const size_t nn = f->nn;
-    const int *ed = f->edge;
-    const double g1 = f->gamma - 1.0;
-    double *pw = f->tmp[0], *num = f->tmp[1], *den = f->tmp[2], *nu = f->nu_held;
-    const aeroserv__sched *es = &f->esched;
-    const int nt = aeroserv__flow_threads(f);
-    (void)nt;
-    AEROSERV__OMP(omp parallel num_threads(nt))
-    {
-        AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) {
-            pw[i] = g1 * (w[3][i] - 0.5 * (w[1][i] * w[1][i] + w[2][i] * w[2][i]) / w[0][i]);
-            num[i] = den[i] = 0;
-        }
-        for (int ph = 0; ph < es->nphase; ph++) {
-            AEROSERV__PHASE_FOR(es, ph, rr, k) {
-                switch_edge(pw, ed[2 * k], ed[2 * k + 1], num, den);
-            }
-        }
-        AEROSERV__OMP(omp for schedule(static))
-        for (size_t i = 0; i < nn; i++) {
-            const double b = fabs(num[i]) / den[i];
-            if (b > nu[i]) nu[i] = b;
-        }
-    }
+    switch_of(f, w, w, 0.0, 0, 1);
 }
 
 /* Far-field state from Riemann invariants normal to the boundary (unit normal nxu, nyu,
