@@ -553,10 +553,9 @@ static void summary_text(char *sum, size_t cap, const aeroserv_case *c, const cl
         const cl_result *q = k ? op : r;
         long ent = 0;
         for (long i = 0; i < q->nw; i++) ent += q->conv[i].known ? q->conv[i].entropy_redone : 0;
-        if (ent > 0)
-            ADD("  entropy        %s%ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
-                "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
-                k ? "open loop: " : "", ent);
+        char el[256];
+        out_entropy_line(el, sizeof el, k ? "open loop: " : "", ent);
+        ADD("%s", el);
     }
     ADD("  controller     M %d, lambda %g, r_u %g; learning %d samples within +-%g deg (seed %lu); engaged at "
         "sample %ld\n",

@@ -304,10 +304,9 @@ int cmd_forced(const app_options *o)
             aeroserv_step_convergence sc = {.struct_size = sizeof sc};
             if (aeroserv_forced_get_step_convergence(run, s, &sc) == AEROSERV_OK) ent += sc.entropy_redone;
         }
-        if (ent > 0)
-            ADD("  entropy        %ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
-                "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
-                ent);
+        char el[256];
+        out_entropy_line(el, sizeof el, "", ent);
+        ADD("%s", el);
     }
     else
         ADD("  scheme         explicit five-stage Runge-Kutta (the paper's)\n");

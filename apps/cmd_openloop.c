@@ -475,10 +475,9 @@ int cmd_openloop(const app_options *o)
             if (aeroserv_openloop_get_step_convergence(run.ol, (long)k, &sc) == AEROSERV_OK && sc.known)
                 ent += sc.entropy_redone;
         }
-        if (ent > 0)
-            ADD("  entropy        %ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
-                "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
-                ent);
+        char el[256];
+        out_entropy_line(el, sizeof el, "", ent);
+        ADD("%s", el);
     }
     else
         ADD("  scheme         explicit five-stage Runge-Kutta, flow and structure in the same stages (the paper's)\n");

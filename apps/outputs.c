@@ -149,3 +149,14 @@ void out_conv_row(FILE *f, const aeroserv_step_convergence *c)
     else
         fprintf(f, ",,,,,");
 }
+
+void out_entropy_line(char *buf, size_t size, const char *who, long count)
+{
+    if (count > 0)
+        snprintf(buf, size,
+                 "  entropy        %s%ld steps (or halves) whose converged state had lost entropy (an expansion shock) "
+                 "redone with the JST switch raised to that state's (docs/theory.md 7.3)\n",
+                 who, count);
+    else if (size > 0)
+        buf[0] = '\0';
+}

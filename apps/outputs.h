@@ -39,6 +39,10 @@ void out_wall_free(out_wall *w);
 void out_conv_header(FILE *f, const char *suffix);
 void out_conv_row(FILE *f, const aeroserv_step_convergence *c);
 
+/* The summary line of the steps (or halves) redone after a loss of entropy (docs/theory.md
+ * §7.3), `who` before the count ("" or "open loop: "); empty when count is 0. */
+void out_entropy_line(char *buf, size_t size, const char *who, long count);
+
 /* "0.5123" or "none". */
 void out_format_x(double x, char *buf, size_t size);
 

@@ -203,7 +203,7 @@ aeroserv_status aeroserv_openloop_step(aeroserv_openloop *r)
     r->unconverged = r->unconverged0 + aeroserv_coupled_get_unconverged(r->cpl);
     r->nstep = s;
     record(r, s);
-    r->conv[s].struct_size = sizeof r->conv[s];
+    r->conv[s].struct_size = sizeof r->conv[s]; /* the copy's size: the whole record */
     aeroserv_coupled_get_step_convergence(r->cpl, &r->conv[s]);
     return AEROSERV_OK;
 }
@@ -247,9 +247,7 @@ aeroserv_status aeroserv_openloop_get_step_convergence(const aeroserv_openloop *
 {
     if (!r || !sc) return AEROSERV_ERR_INVALID_ARG;
     if (step < 0 || step > r->nstep) return AEROSERV_ERR_OUT_OF_RANGE;
-    aeroserv_step_convergence c = r->conv[step];
-    c.struct_size = sizeof c;
-    return aeroserv__stepconv_copy(&c, sc);
+    return aeroserv__stepconv_copy(&r->conv[step], sc);
 }
 
 /* Whether the record grew: the peak |h/b| or |alpha| over its last quarter at least five

@@ -49,36 +49,37 @@ static int extrapolate(aeroserv_flow *f, double dt)
     return 1;
 }
 
-/* The largest |R_rho| / V over the nodes (the max norm of what aeroserv__flow_rms_density
- * measures). */
+/* p/rho^gamma of node i */
+static inline double entropy_at(double g, double *const w[AEROSERV__NV], long i)
+{
+    const double r = w[0][i], mx = w[1][i], my = w[2][i];
+    return (g - 1.0) * (w[3][i] - 0.5 * (mx * mx + my * my) / r) / pow(r, g);
+}
+
 /* The least entropy p/rho^gamma of a state over the freestream's (docs/theory.md §7.3); the
  * lowest node of the least in *at when at is not NULL. */
 static double entropy_min(const aeroserv_flow *f, double *const w[AEROSERV__NV], long *at)
 {
-    const double g = f->gamma, g1 = g - 1.0, sinf = f->pinf / pow(f->winf[0], g);
+    const double g = f->gamma;
     const long nn = (long)f->nn;
     double m = HUGE_VAL;
     const int nt = aeroserv__flow_threads(f);
     (void)nt;
     AEROSERV__OMP(omp parallel for num_threads(nt) schedule(static) reduction(min : m))
     for (long i = 0; i < nn; i++) {
-        const double r = w[0][i], mx = w[1][i], my = w[2][i];
-        const double s = g1 * (w[3][i] - 0.5 * (mx * mx + my * my) / r) / pow(r, g);
+        const double s = entropy_at(g, w, i);
         if (s < m) m = s;
     }
     if (at) {
-        *at = 0;
-        for (long i = 0; i < nn; i++) {
-            const double r = w[0][i], mx = w[1][i], my = w[2][i];
-            if (g1 * (w[3][i] - 0.5 * (mx * mx + my * my) / r) / pow(r, g) == m) {
-                *at = i;
-                break;
-            }
-        }
+        long i = 0;
+        while (i < nn - 1 && entropy_at(g, w, i) != m) i++;
+        *at = i;
     }
-    return m / sinf;
+    return m / (f->pinf / pow(f->winf[0], g));
 }
 
+/* The largest |R_rho| / V over the nodes (the max norm of what aeroserv__flow_rms_density
+ * measures). */
 static double max_density_residual(const aeroserv_flow *f)
 {
     double m = 0;
@@ -427,7 +428,7 @@ retry:;
         if (mg) aeroserv__flow_mg_geometry(f);
         goto retry;
     }
-    if (entropy_redo == 1 && !r.converged) {
+    if (entropy_redo && !r.converged) {
         /* the redo did not converge: the step keeps its first state, converged */
         aeroserv__flow_copy_state(f->w, f->w_lost, nn);
         aeroserv__flow_eval(f, f->w, &sys);
@@ -457,12 +458,6 @@ retry:;
                           "dual step to t = %.6g: the state's entropy fell to %.3g of the freestream's at node %ld "
                           "(%.4f, %.4f), an expansion shock: redone with the switch raised to that state's",
                           f->time + dt, smin, at, f->x[at], f->y[at]);
-            if (!f->w_lost[0])
-                for (int c = 0; c < AEROSERV__NV; c++)
-                    if (!(f->w_lost[c] = aeroserv__malloc_array(nn, sizeof(double)))) {
-                        st = aeroserv__fail(&f->err, AEROSERV_ERR_NO_MEMORY, "dual step: out of memory");
-                        goto restore;
-                    }
             aeroserv__flow_copy_state(f->w_lost, f->w, nn);
             entropy_orders = r.orders;
             entropy_redo = 1;

@@ -253,6 +253,7 @@ aeroserv_status aeroserv_flow_create(const aeroserv_flow_params *p, aeroserv_flo
     for (int c = 0; c < AEROSERV__NV; c++) {
         ok &= (f->w[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
         ok &= (f->w0[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
+        ok &= (f->w_lost[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
         ok &= (f->res[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;
         ok &= (f->dis[c] = aeroserv__calloc_array(nn, sizeof(double))) != NULL;
         ok &= (f->lap[c] = aeroserv__malloc_array(nn, sizeof(double))) != NULL;

@@ -103,7 +103,7 @@ struct aeroserv_flow {
     long nk_fallbacks;               /* dual steps whose Newton-Krylov solve failed and LU-SGS redid */
     long entropy_redos;              /* dual steps whose converged state lost entropy, redone with the
                                         switch raised (dual.c, docs/theory.md §7.3) */
-    double *w_lost[AEROSERV__NV];    /* that state, kept while its step is redone (allocated on first use) */
+    double *w_lost[AEROSERV__NV];    /* that state, kept while its step is redone */
     int entropy_fail_inject;         /* test hooks (tests/unit/test_newton.c): the next n checks of a
                                         converged dual step's entropy find it lost; */
     int entropy_redo_fail_inject;    /* the next n redos are allowed one iteration */
